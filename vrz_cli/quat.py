@@ -1,0 +1,245 @@
+"""Quaternion math on numpy arrays.
+
+Conventions used everywhere in vrz:
+
+* Quaternions are stored **x, y, z, w (w last)**, the memory layout of glTF and
+  of ``Vt.QuatfArray.FromNumpy``. ``Gf.Quatf(w, x, y, z)`` takes w first; only
+  the USD I/O edge ever builds a ``Gf.Quatf`` one by one.
+* Rotations act on **column vectors**: ``v' = R v``; ``quat_multiply(a, b)``
+  applies ``b`` first, then ``a`` (Hamilton product).
+* Angles are radians unless a name says ``_degrees``.
+* Every function broadcasts over leading axes, typically (frames, joints, 4).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+_AXIS_INDEX = {"X": 0, "Y": 1, "Z": 2}
+
+IDENTITY = np.array([0.0, 0.0, 0.0, 1.0])
+
+
+def identity(shape: tuple[int, ...] = ()) -> np.ndarray:
+    """Identity quaternions of the given leading shape, x, y, z, w."""
+    result = np.zeros((*shape, 4))
+    result[..., 3] = 1.0
+    return result
+
+
+def multiply(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Hamilton product ``a * b`` (rotation ``b`` first, then ``a``)."""
+    ax, ay, az, aw = np.moveaxis(np.asarray(a, dtype=np.float64), -1, 0)
+    bx, by, bz, bw = np.moveaxis(np.asarray(b, dtype=np.float64), -1, 0)
+    return np.stack(
+        (
+            aw * bx + ax * bw + ay * bz - az * by,
+            aw * by - ax * bz + ay * bw + az * bx,
+            aw * bz + ax * by - ay * bx + az * bw,
+            aw * bw - ax * bx - ay * by - az * bz,
+        ),
+        axis=-1,
+    )
+
+
+def conjugate(q: np.ndarray) -> np.ndarray:
+    """Conjugate, the inverse of a unit quaternion."""
+    result = np.array(q, dtype=np.float64, copy=True)
+    result[..., :3] *= -1.0
+    return result
+
+
+def normalize(q: np.ndarray) -> np.ndarray:
+    """Unit quaternions; a zero quaternion becomes the identity."""
+    q = np.asarray(q, dtype=np.float64)
+    norm = np.linalg.norm(q, axis=-1, keepdims=True)
+    safe = np.where(norm > 0.0, norm, 1.0)
+    result = q / safe
+    return np.where(norm > 0.0, result, IDENTITY)
+
+
+def rotate(q: np.ndarray, vectors: np.ndarray) -> np.ndarray:
+    """Rotate 3-vectors by unit quaternions (broadcasting)."""
+    q = np.asarray(q, dtype=np.float64)
+    vectors = np.asarray(vectors, dtype=np.float64)
+    xyz = q[..., :3]
+    w = q[..., 3:4]
+    t = 2.0 * np.cross(xyz, vectors)
+    return vectors + w * t + np.cross(xyz, t)
+
+
+def from_axis_angle(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
+    """Quaternion rotating by ``angle`` radians about the unit ``axis``."""
+    axis = np.asarray(axis, dtype=np.float64)
+    half = 0.5 * np.asarray(angle, dtype=np.float64)[..., None]
+    return np.concatenate((axis * np.sin(half), np.cos(half)), axis=-1)
+
+
+def from_euler(angles: np.ndarray, order: str) -> np.ndarray:
+    """Quaternions from Euler angles in radians.
+
+    ``order`` names the axes in the order of the last axis of ``angles``, e.g.
+    ``"ZXY"`` for BVH channels ``Zrotation Xrotation Yrotation``. The result is
+    ``R = R_Z(a0) R_X(a1) R_Y(a2)``: intrinsic rotations, the BVH convention.
+    Orders with repeated axes (``"ZXZ"``) are supported too.
+    """
+    angles = np.asarray(angles, dtype=np.float64)
+    if angles.shape[-1] != len(order):
+        raise ValueError(f"{len(order)} angles expected for order {order!r}, got {angles.shape[-1]}")
+    result = None
+    for column, axis_name in enumerate(order.upper()):
+        half = 0.5 * angles[..., column]
+        single = np.zeros((*angles.shape[:-1], 4))
+        single[..., _AXIS_INDEX[axis_name]] = np.sin(half)
+        single[..., 3] = np.cos(half)
+        result = single if result is None else multiply(result, single)
+    if result is None:
+        return identity(angles.shape[:-1])
+    return result
+
+
+def to_matrix(q: np.ndarray) -> np.ndarray:
+    """3×3 rotation matrices (column-vector convention) from unit quaternions."""
+    q = np.asarray(q, dtype=np.float64)
+    x, y, z, w = np.moveaxis(q, -1, 0)
+    xx, yy, zz = x * x, y * y, z * z
+    xy, xz, yz = x * y, x * z, y * z
+    wx, wy, wz = w * x, w * y, w * z
+    matrix = np.empty((*q.shape[:-1], 3, 3))
+    matrix[..., 0, 0] = 1 - 2 * (yy + zz)
+    matrix[..., 0, 1] = 2 * (xy - wz)
+    matrix[..., 0, 2] = 2 * (xz + wy)
+    matrix[..., 1, 0] = 2 * (xy + wz)
+    matrix[..., 1, 1] = 1 - 2 * (xx + zz)
+    matrix[..., 1, 2] = 2 * (yz - wx)
+    matrix[..., 2, 0] = 2 * (xz - wy)
+    matrix[..., 2, 1] = 2 * (yz + wx)
+    matrix[..., 2, 2] = 1 - 2 * (xx + yy)
+    return matrix
+
+
+def from_matrix(matrix: np.ndarray) -> np.ndarray:
+    """Unit quaternions (w >= 0) from 3×3 rotation matrices (column vectors).
+
+    Uses the branch on the largest diagonal term for every element, so it is
+    accurate for all rotations, including 180° ones.
+    """
+    m = np.asarray(matrix, dtype=np.float64)
+    m00, m11, m22 = m[..., 0, 0], m[..., 1, 1], m[..., 2, 2]
+    trace = m00 + m11 + m22
+    candidates = np.stack(
+        (
+            np.stack((m[..., 2, 1] - m[..., 1, 2], m[..., 0, 2] - m[..., 2, 0], m[..., 1, 0] - m[..., 0, 1], 1 + trace), -1),
+            np.stack((1 + m00 - m11 - m22, m[..., 0, 1] + m[..., 1, 0], m[..., 0, 2] + m[..., 2, 0], m[..., 2, 1] - m[..., 1, 2]), -1),
+            np.stack((m[..., 0, 1] + m[..., 1, 0], 1 - m00 + m11 - m22, m[..., 1, 2] + m[..., 2, 1], m[..., 0, 2] - m[..., 2, 0]), -1),
+            np.stack((m[..., 0, 2] + m[..., 2, 0], m[..., 1, 2] + m[..., 2, 1], 1 - m00 - m11 + m22, m[..., 1, 0] - m[..., 0, 1]), -1),
+        ),
+        axis=-2,
+    )
+    branch = np.argmax(np.stack((trace, m00, m11, m22), -1), axis=-1)
+    chosen = np.take_along_axis(candidates, branch[..., None, None], axis=-2)[..., 0, :]
+    chosen = normalize(chosen)
+    return np.where(chosen[..., 3:4] < 0.0, -chosen, chosen)
+
+
+def to_euler(q: np.ndarray, order: str) -> np.ndarray:
+    """Euler angles in radians such that ``from_euler(to_euler(q, o), o)`` is ±q.
+
+    Only Tait–Bryan orders (three distinct axes) are supported; those are what
+    BVH files use. The middle angle lies in [-π/2, π/2]. Near gimbal lock the
+    split between the outer angles is arbitrary but the rotation is exact.
+    """
+    order = order.upper()
+    if len(order) != 3 or len(set(order)) != 3:
+        raise ValueError(f"to_euler needs three distinct axes, got {order!r}")
+    i, j, k = (_AXIS_INDEX[name] for name in order)
+    sign = 1.0 if (j - i) % 3 == 1 else -1.0
+    m = to_matrix(q)
+    first = np.arctan2(-sign * m[..., j, k], m[..., k, k])
+    middle = np.arctan2(sign * m[..., i, k], np.hypot(m[..., i, i], m[..., i, j]))
+    last = np.arctan2(-sign * m[..., i, j], m[..., i, i])
+    return np.stack((first, middle, last), axis=-1)
+
+
+def make_continuous(q: np.ndarray, axis: int = 0) -> np.ndarray:
+    """Flip signs along ``axis`` (time) so neighbouring samples lie in one hemisphere.
+
+    ``q`` and ``-q`` are the same rotation, but interpolating between samples
+    of opposite sign takes the long way round: visible jitter. Vectorised: the
+    sign flips are a cumulative product over time.
+    """
+    q = np.asarray(q, dtype=np.float64)
+    moved = np.moveaxis(q, axis, 0)
+    if moved.shape[0] < 2:
+        return q.copy()
+    dots = np.sum(moved[1:] * moved[:-1], axis=-1)
+    flips = np.where(dots < 0.0, -1.0, 1.0)
+    signs = np.concatenate((np.ones((1, *flips.shape[1:])), np.cumprod(flips, axis=0)), axis=0)
+    return np.moveaxis(moved * signs[..., None], 0, axis)
+
+
+def log(q: np.ndarray) -> np.ndarray:
+    """Rotation vector ``axis * angle / 2`` of unit quaternions (the quaternion logarithm).
+
+    The shorter of ``q`` and ``-q`` is used, so ``|log(q)| <= π/2``.
+    """
+    q = np.asarray(q, dtype=np.float64)
+    q = np.where(q[..., 3:4] < 0.0, -q, q)
+    xyz = q[..., :3]
+    sin_half = np.linalg.norm(xyz, axis=-1)
+    half_angle = np.arctan2(sin_half, np.clip(q[..., 3], -1.0, 1.0))
+    scale = np.where(sin_half > 1e-12, half_angle / np.where(sin_half > 1e-12, sin_half, 1.0), 1.0)
+    return xyz * scale[..., None]
+
+
+def exp(rotation_vector: np.ndarray) -> np.ndarray:
+    """Inverse of :func:`log`: unit quaternion from ``axis * angle / 2``."""
+    v = np.asarray(rotation_vector, dtype=np.float64)
+    half_angle = np.linalg.norm(v, axis=-1)
+    scale = np.where(half_angle > 1e-12, np.sin(half_angle) / np.where(half_angle > 1e-12, half_angle, 1.0), 1.0)
+    return np.concatenate((v * scale[..., None], np.cos(half_angle)[..., None]), axis=-1)
+
+
+def angle_between(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Rotation angle in radians, in [0, π], of ``a⁻¹ b``: the geodesic distance."""
+    return 2.0 * np.linalg.norm(log(multiply(conjugate(a), b)), axis=-1)
+
+
+def slerp(a: np.ndarray, b: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """Spherical linear interpolation from ``a`` (t=0) to ``b`` (t=1), shortest arc."""
+    a = np.asarray(a, dtype=np.float64)
+    b = np.asarray(b, dtype=np.float64)
+    t = np.asarray(t, dtype=np.float64)
+    dot = np.sum(a * b, axis=-1, keepdims=True)
+    b = np.where(dot < 0.0, -b, b)
+    dot = np.abs(dot)
+    theta = np.arccos(np.clip(dot, -1.0, 1.0))
+    sin_theta = np.sin(theta)
+    near = sin_theta < 1e-6
+    t = t[..., None] if t.ndim == a.ndim - 1 or (t.ndim and t.shape[-1] != 1) else t
+    safe_sin = np.where(near, 1.0, sin_theta)
+    weight_a = np.where(near, 1.0 - t, np.sin((1.0 - t) * theta) / safe_sin)
+    weight_b = np.where(near, t, np.sin(t * theta) / safe_sin)
+    return normalize(weight_a * a + weight_b * b)
+
+
+def between_vectors(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """The shortest-arc unit quaternion rotating direction ``u`` onto ``v``.
+
+    For opposite vectors any perpendicular axis is valid; one is chosen
+    deterministically.
+    """
+    u = np.asarray(u, dtype=np.float64)
+    v = np.asarray(v, dtype=np.float64)
+    u = u / np.maximum(np.linalg.norm(u, axis=-1, keepdims=True), 1e-300)
+    v = v / np.maximum(np.linalg.norm(v, axis=-1, keepdims=True), 1e-300)
+    cross = np.cross(u, v)
+    dot = np.sum(u * v, axis=-1, keepdims=True)
+    result = np.concatenate((cross, 1.0 + dot), axis=-1)
+    opposite = (1.0 + dot[..., 0]) < 1e-12
+    if np.any(opposite):
+        helper = np.where(np.abs(u[..., 0:1]) < 0.9, np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0]))
+        axis = np.cross(u, helper)
+        axis /= np.linalg.norm(axis, axis=-1, keepdims=True)
+        result = np.where(opposite[..., None], np.concatenate((axis, np.zeros_like(dot)), axis=-1), result)
+    return normalize(result)
