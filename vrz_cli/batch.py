@@ -1,0 +1,197 @@
+"""Batch conversion of mocap libraries: folders of BVH files to assets (and GLBs).
+
+* Inputs are files and folders; folders are searched recursively for ``*.bvh``
+  and their layout is mirrored below the output folder.
+* Work runs in parallel processes (``jobs``), or on an existing Dask
+  distributed cluster (``scheduler="tcp://host:port"``).
+* A bad file never stops the batch: its record says ``error`` and the run
+  exits non-zero at the end.
+* A JSON-lines manifest records input, outputs, status, frames, seconds,
+  detected convention and error per file. Records are appended as files
+  finish, so an interrupted run leaves a usable manifest; the final manifest is
+  sorted by input and written atomically.
+* Resumable: a file whose outputs exist is skipped unless ``force``. Assets
+  are created atomically, so an existing output is a complete one.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import os
+import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+from .errors import UsageError, VrzError
+from .import_bvh import ImportBvhOptions, import_bvh
+
+logger = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class BatchOptions:
+    """``jobs``: worker processes; ``scheduler``: Dask scheduler address instead
+    of local processes; ``glb``: also export ``<asset>/<name>.glb``;
+    ``manifest``: manifest path (default ``<output>/manifest.jsonl``)."""
+
+    import_options: ImportBvhOptions = field(default_factory=ImportBvhOptions)
+    jobs: int = 1
+    scheduler: str | None = None
+    glb: bool = False
+    force: bool = False
+    manifest: Path | None = None
+
+
+@dataclass
+class BatchSummary:
+    records: list[dict]
+    manifest: Path
+    elapsed_seconds: float
+
+    @property
+    def failed(self) -> list[dict]:
+        return [record for record in self.records if record["status"] == "error"]
+
+
+def collect_inputs(inputs: list[str | os.PathLike]) -> list[tuple[Path, Path]]:
+    """``(file, output sub-folder)`` pairs, sorted; folders are searched recursively."""
+    pairs: list[tuple[Path, Path]] = []
+    for item in inputs:
+        path = Path(item)
+        if path.is_dir():
+            for found in sorted(path.rglob("*")):
+                if found.is_file() and found.suffix.lower() == ".bvh":
+                    pairs.append((found, found.parent.relative_to(path)))
+        elif path.is_file():
+            pairs.append((path, Path(".")))
+        else:
+            raise UsageError("no such file or folder", where=path)
+    return pairs
+
+
+def _outputs_for(path: Path, folder: Path, glb: bool) -> list[Path]:
+    asset_folder = folder / path.stem
+    outputs = [asset_folder / f"{path.stem}.usda"]
+    if glb:
+        outputs.append(asset_folder / f"{path.stem}.glb")
+    return outputs
+
+
+def convert_one(path: str, folder: str, import_options: ImportBvhOptions, glb: bool) -> dict:
+    """Import one file (and export its GLB); never raises, returns a manifest record."""
+    started = time.perf_counter()
+    path_obj, folder_obj = Path(path), Path(folder)
+    record = {"input": str(path), "outputs": [], "status": "ok", "frames": None, "seconds": None,
+              "convention": None, "error": None}
+    try:
+        result = import_bvh(path_obj, folder_obj, import_options)
+        record.update(frames=result.frames, seconds=round(result.seconds, 6), convention=result.convention,
+                      outputs=[str(result.asset_path)])
+        if glb:
+            from .export_gltf import ExportGltfOptions, export_gltf
+
+            glb_path = result.asset_path.with_suffix(".glb")
+            export_gltf(result.asset_path, glb_path, ExportGltfOptions(validate=False))
+            record["outputs"].append(str(glb_path))
+    except VrzError as error:
+        record.update(status="error", error=f"{error}")
+    except Exception as error:  # one broken file must not stop a library conversion
+        logger.debug("internal error on %s", path, exc_info=True)
+        record.update(status="error", error=f"internal error: {type(error).__name__}: {error} ({path})")
+    record["elapsed"] = round(time.perf_counter() - started, 4)
+    return record
+
+
+def _worker_init() -> None:
+    # Each process gets one core's worth of USD threads; the pool provides the parallelism.
+    os.environ.setdefault("PXR_WORK_THREAD_LIMIT", "1")
+
+
+def _append(handle, record: dict) -> None:
+    handle.write(json.dumps(record, sort_keys=True) + "\n")
+    handle.flush()
+
+
+def run_batch(inputs, output_dir: str | os.PathLike, options: BatchOptions = BatchOptions(), progress=None) -> BatchSummary:
+    """Convert every input; see the module docstring for the guarantees."""
+    started = time.perf_counter()
+    output_dir = Path(output_dir)
+    output_dir.mkdir(parents=True, exist_ok=True)
+    pairs = collect_inputs(inputs)
+    if not pairs:
+        raise UsageError("no .bvh files found in the inputs")
+    import_options = replace(options.import_options, force=options.force)
+    manifest = options.manifest or output_dir / "manifest.jsonl"
+    partial = manifest.with_name(manifest.name + ".partial")
+    records: list[dict] = []
+    pending: list[tuple[str, str]] = []
+    for path, relative in pairs:
+        folder = output_dir / relative
+        outputs = _outputs_for(path, folder, options.glb)
+        if not options.force and all(output.exists() for output in outputs):
+            records.append({"input": str(path), "outputs": [str(o) for o in outputs], "status": "skipped",
+                            "frames": None, "seconds": None, "convention": None, "error": None})
+        else:
+            pending.append((str(path), str(folder)))
+    if progress is not None:
+        progress.start(len(pending))
+    try:
+        with open(partial, "w", encoding="utf-8") as handle:
+            for record in _execute(pending, import_options, options):
+                records.append(record)
+                _append(handle, record)
+                if progress is not None:
+                    progress.advance(record)
+    finally:
+        if progress is not None:
+            progress.stop()
+    records.sort(key=lambda record: record["input"])
+    temporary = manifest.with_name(f".{manifest.name}.tmp")
+    with open(temporary, "w", encoding="utf-8") as handle:
+        for record in records:
+            handle.write(json.dumps(record, sort_keys=True) + "\n")
+    os.replace(temporary, manifest)
+    partial.unlink(missing_ok=True)
+    return BatchSummary(records, manifest, time.perf_counter() - started)
+
+
+def _execute(pending, import_options: ImportBvhOptions, options: BatchOptions):
+    if not pending:
+        return
+    if options.scheduler:
+        yield from _execute_dask(pending, import_options, options)
+        return
+    if options.jobs <= 1 or len(pending) == 1:
+        for path, folder in pending:
+            yield convert_one(path, folder, import_options, options.glb)
+        return
+    import multiprocessing
+
+    # fork is cheap and safe here: the parent has not started USD's worker threads yet.
+    context = multiprocessing.get_context("fork")
+    with ProcessPoolExecutor(max_workers=options.jobs, mp_context=context, initializer=_worker_init) as pool:
+        futures = [pool.submit(convert_one, path, folder, import_options, options.glb) for path, folder in pending]
+        for future in as_completed(futures):
+            yield future.result()
+
+
+def _execute_dask(pending, import_options: ImportBvhOptions, options: BatchOptions):
+    try:
+        from distributed import Client, as_completed as dask_as_completed
+    except ImportError:
+        raise UsageError("--scheduler needs Dask distributed: pip install 'dask[distributed]'") from None
+    try:
+        client = Client(options.scheduler, timeout=30)
+    except (OSError, TimeoutError) as error:
+        raise UsageError(f"cannot reach the Dask scheduler {options.scheduler!r}: {error}") from None
+    try:
+        futures = [
+            client.submit(convert_one, path, folder, import_options, options.glb, pure=False)
+            for path, folder in pending
+        ]
+        for future in dask_as_completed(futures):
+            yield future.result()
+    finally:
+        client.close()

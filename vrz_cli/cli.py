@@ -1,0 +1,311 @@
+"""The ``vrz`` command: thin click adapters over the library.
+
+Each command turns flags into an options dataclass and makes one library
+call. Errors from the library (:class:`vrz_cli.errors.VrzError`) and click's
+usage errors become one stderr line ``vrz <cmd>: error: <what> (<where>)``
+with exit code 1 (bad data) or 2 (bad usage); ``--debug`` shows tracebacks.
+The CLI owns stdout (results) and stderr (logging, progress bars).
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import sys
+from pathlib import Path
+
+import click
+
+from . import __version__
+from .errors import VrzError
+
+logger = logging.getLogger("vrz_cli")
+
+
+_NO_ARGS_HELP = getattr(click.exceptions, "NoArgsIsHelpError", ())
+
+
+class _State:
+    debug = False
+
+
+def _setup_logging(verbose: int, quiet: bool) -> None:
+    level = logging.WARNING if quiet else (logging.DEBUG if verbose > 1 else logging.INFO)
+    handler = logging.StreamHandler(sys.stderr)
+    handler.setFormatter(logging.Formatter("vrz: %(levelname)s: %(message)s"))
+    root = logging.getLogger("vrz_cli")
+    root.handlers[:] = [handler]
+    root.setLevel(level)
+    root.propagate = False
+
+
+@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(__version__, prog_name="vrz")
+@click.option("--debug", is_flag=True, help="Show tracebacks for errors.")
+@click.option("-v", "--verbose", count=True, help="More log output (repeat for debug logs).")
+@click.option("-q", "--quiet", is_flag=True, help="Only warnings and errors on stderr.")
+def cli(debug: bool, verbose: int, quiet: bool) -> None:
+    """vrz: virtual humanoids as layered OpenUSD stages and glTF 2.0."""
+    _State.debug = debug
+    _setup_logging(verbose, quiet)
+
+
+def _echo_json(value) -> None:
+    click.echo(json.dumps(value, indent=2, sort_keys=True))
+
+
+# -- import-bvh ------------------------------------------------------------
+@cli.command("import-bvh")
+@click.argument("inputs", nargs=-1, required=True, type=click.Path(exists=True, path_type=Path))
+@click.option("-o", "--output", "output_dir", type=click.Path(path_type=Path), help="Output folder (one asset per file).")
+@click.option("--into", "into_asset", type=click.Path(exists=True, path_type=Path), help="Add the clips to this existing asset.")
+@click.option("--units", type=click.Choice(["auto", "m", "cm", "mm", "in", "cmu"]), default="auto", show_default=True)
+@click.option("--scale", type=float, help="Metres per file unit (overrides --units).")
+@click.option("--up-axis", type=click.Choice(["Y", "Z"]), default="Y", show_default=True)
+@click.option("--position-channels", type=click.Choice(["replace", "add"]), default="replace", show_default=True,
+              help="Whether position channels replace the OFFSET (real data) or add to it.")
+@click.option("--lenient", is_flag=True, help="Truncate to the complete frames instead of failing on a frame count mismatch.")
+@click.option("--format", "layer_format", type=click.Choice(["auto", "usda", "usdc"]), default="auto", show_default=True,
+              help="Motion layer format; auto uses crate for large clips.")
+@click.option("--convention", type=click.Choice(["auto", "cmu-mb", "cmu-3dsmax", "biovision", "vrm", "mixamo"]),
+              default="auto", show_default=True, help="Joint naming preset for H-Anim names.")
+@click.option("--map", "mapping_file", type=click.Path(exists=True, dir_okay=False), help="TOML joint mapping file.")
+@click.option("--skin", type=click.Choice(["smooth", "rigid", "stitched", "none"]), default="smooth", show_default=True,
+              help="Generated mannequin skinning mode.")
+@click.option("--glb", is_flag=True, help="Also export a GLB beside each asset.")
+@click.option("--jobs", "-j", type=click.IntRange(min=1), default=1, show_default=True, help="Parallel processes for batches.")
+@click.option("--scheduler", help="Dask distributed scheduler address (tcp://HOST:PORT) to run the batch on.")
+@click.option("--manifest", type=click.Path(path_type=Path), help="JSON-lines manifest (default OUTPUT/manifest.jsonl).")
+@click.option("--force", is_flag=True, help="Replace existing outputs instead of skipping them.")
+def import_bvh_command(inputs, output_dir, into_asset, units, scale, up_axis, position_channels, lenient, layer_format,
+                       convention, mapping_file, skin, glb, jobs, scheduler, manifest, force) -> None:
+    """Import BVH files (or folders of them) as layered USD humanoid assets."""
+    from .batch import BatchOptions, run_batch
+    from .errors import UsageError
+    from .import_bvh import ImportBvhOptions, add_bvh_clip
+
+    options = ImportBvhOptions(
+        units=None if units == "auto" else units,
+        scale=scale,
+        up_axis=up_axis,
+        position_channels=position_channels,
+        lenient=lenient,
+        layer_format=layer_format,
+        convention=None if convention == "auto" else convention,
+        mapping_file=mapping_file,
+        skin=None if skin == "none" else skin,
+        force=force,
+    )
+    if into_asset is not None:
+        if output_dir is not None:
+            raise UsageError("give -o or --into, not both")
+        for path in inputs:
+            result = add_bvh_clip(path, into_asset, options)
+            click.echo(f"{result.asset_path}: added clip {result.clip} ({result.frames} frames, {result.seconds:.2f} s)")
+        return
+    if output_dir is None:
+        raise UsageError("missing -o/--output")
+    batch = BatchOptions(import_options=options, jobs=jobs, scheduler=scheduler, glb=glb, force=force,
+                         manifest=manifest)
+    summary = run_batch(list(inputs), output_dir, batch, progress=_progress_factory())
+    for record in summary.records:
+        if record["status"] == "ok":
+            outputs = ", ".join(record["outputs"])
+            click.echo(f"{record['input']}: {outputs} ({record['frames']} frames, {record['seconds']:.2f} s, "
+                       f"{record['convention'] or 'no preset'})")
+        elif record["status"] == "skipped":
+            click.echo(f"{record['input']}: skipped (output exists; --force to redo)")
+    if summary.failed:
+        for record in summary.records:
+            if record["status"] == "error":
+                click.echo(f"vrz import-bvh: error: {record['error']}", err=True)
+        click.echo(f"vrz import-bvh: {len(summary.failed)} of {len(summary.records)} files failed", err=True)
+        sys.exit(1)
+
+
+def _progress_factory():
+    """A callback for the batch runner that drives a rich progress bar on stderr."""
+    if not sys.stderr.isatty():
+        return None
+    from rich.progress import Progress
+
+    class _Bar:
+        def __init__(self) -> None:
+            self.progress = None
+            self.task = None
+
+        def start(self, total: int) -> None:
+            self.progress = Progress(transient=True)
+            self.progress.start()
+            self.task = self.progress.add_task("importing", total=total)
+
+        def advance(self, record) -> None:
+            self.progress.advance(self.task)
+
+        def stop(self) -> None:
+            if self.progress is not None:
+                self.progress.stop()
+
+    return _Bar()
+
+
+# -- export-bvh --------------------------------------------------------------
+@cli.command("export-bvh")
+@click.argument("asset", type=click.Path(exists=True, path_type=Path))
+@click.option("--clip", help="Clip (SkelAnimation) name; default: the bound one.")
+@click.option("-o", "--output", required=True, type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--units", type=click.Choice(["source", "m", "cm", "mm", "in", "cmu"]), default="source", show_default=True)
+def export_bvh_command(asset, clip, output, units) -> None:
+    """Write a clip of an asset back to BVH."""
+    from .export_bvh import ExportBvhOptions, export_bvh
+
+    result = export_bvh(asset, output, ExportBvhOptions(clip=clip, units=units))
+    click.echo(f"{output}: {result.frames} frames, {result.joints} joints")
+
+
+# -- export-gltf -------------------------------------------------------------
+@cli.command("export-gltf")
+@click.argument("asset", type=click.Path(exists=True, path_type=Path))
+@click.option("-o", "--output", required=True, type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--clip", help="Export only this clip.")
+@click.option("--all-clips", is_flag=True, help="Export every clip (the default when --clip is not given).")
+@click.option("--skin", type=click.Choice(["asset", "smooth", "rigid", "stitched", "none"]), default="asset", show_default=True,
+              help="Mesh: the asset's integument, a generated mannequin, or none.")
+@click.option("--validate/--no-validate", default=True, show_default=True, help="Run the Khronos glTF-Validator on the result.")
+def export_gltf_command(asset, output, clip, all_clips, skin, validate) -> None:
+    """Export an asset as a binary glTF 2.0 (GLB) with skin and animations."""
+    from .errors import UsageError
+    from .export_gltf import ExportGltfOptions, export_gltf
+
+    if clip and all_clips:
+        raise UsageError("give --clip or --all-clips, not both")
+    result = export_gltf(asset, output, ExportGltfOptions(clip=clip, skin=skin, validate=validate))
+    click.echo(f"{output}: {result.joints} joints, {result.vertices} vertices, {result.animations} animations"
+               + (f", validator: {result.validator_errors} errors, {result.validator_warnings} warnings" if validate else ""))
+
+
+# -- validate ----------------------------------------------------------------
+@cli.command("validate")
+@click.argument("paths", nargs=-1, required=True, type=click.Path(exists=True, path_type=Path))
+@click.option("--json", "as_json", is_flag=True, help="Findings as JSON.")
+def validate_command(paths, as_json) -> None:
+    """Validate assets, USD files and glTF/GLB files; exit 1 on errors."""
+    from .validate import validate_path
+
+    findings = []
+    for path in paths:
+        findings.extend(validate_path(path))
+    if as_json:
+        _echo_json([finding.to_dict() for finding in findings])
+    else:
+        for finding in findings:
+            click.echo(str(finding))
+        errors = sum(1 for f in findings if f.severity == "error")
+        warnings = sum(1 for f in findings if f.severity == "warning")
+        click.echo(f"{len(paths)} checked: {errors} errors, {warnings} warnings", err=True)
+    if any(f.severity == "error" for f in findings):
+        sys.exit(1)
+
+
+# -- info ----------------------------------------------------------------------
+@cli.command("info")
+@click.argument("asset", type=click.Path(exists=True, path_type=Path))
+@click.option("--json", "as_json", is_flag=True, help="Machine-readable summary.")
+def info_command(asset, as_json) -> None:
+    """Summarise an asset: layers, joints, clips, blend shapes, sites, muscles."""
+    from .info import asset_info, format_info
+
+    summary = asset_info(asset)
+    if as_json:
+        _echo_json(summary)
+    else:
+        click.echo(format_info(summary))
+
+
+# -- hanim -----------------------------------------------------------------------
+@cli.group("hanim")
+def hanim_group() -> None:
+    """H-Anim tables and reference skeletons."""
+
+
+@hanim_group.command("skeleton")
+@click.option("--loa", type=click.IntRange(0, 4), default=1, show_default=True, help="Level of articulation.")
+@click.option("-o", "--output", required=True, type=click.Path(path_type=Path), help="Asset folder to write.")
+@click.option("--skin", type=click.Choice(["smooth", "rigid", "stitched", "none"]), default="smooth", show_default=True)
+@click.option("--force", is_flag=True)
+def hanim_skeleton_command(loa, output, skin, force) -> None:
+    """Write an H-Anim reference skeleton (standard pose, adult proportions)."""
+    from .reference import ReferenceOptions, write_reference_skeleton
+
+    result = write_reference_skeleton(output, ReferenceOptions(loa=loa, skin=None if skin == "none" else skin, force=force))
+    click.echo(f"{result.asset_path}: H-Anim LOA-{loa}, {result.joints} joints, {result.sites} sites")
+
+
+@hanim_group.command("joints")
+@click.option("--loa", type=click.IntRange(0, 4), default=1, show_default=True)
+def hanim_joints_command(loa) -> None:
+    """List the joints of an LOA as joint : segment : parent."""
+    from . import hanim
+
+    for joint in hanim.joints(loa):
+        click.echo(f"{joint.name} : {joint.segment} : {joint.parent or '-'}")
+
+
+# -- demo ------------------------------------------------------------------------
+@cli.command("demo")
+@click.option("-o", "--output", "output_dir", type=click.Path(path_type=Path), default=Path("out/demo"), show_default=True)
+@click.option("--no-validate", is_flag=True, help="Skip the validators.")
+def demo_command(output_dir, no_validate) -> None:
+    """Run the main job on the bundled sample and print what it made."""
+    from .demo import run_demo
+
+    report = run_demo(output_dir, validate=not no_validate)
+    for line in report.lines:
+        click.echo(line)
+    if report.failed:
+        sys.exit(1)
+
+
+def _command_name(argv: list[str]) -> str:
+    names = [arg for arg in argv if not arg.startswith("-")]
+    if not names:
+        return "vrz"
+    if names[0] == "hanim" and len(names) > 1:
+        return f"vrz hanim {names[1]}"
+    return f"vrz {names[0]}"
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Entry point: run the click group and map errors to one-line messages and exit codes."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    command = _command_name(argv)
+    try:
+        cli.main(args=argv, prog_name="vrz", standalone_mode=False)
+    except VrzError as error:
+        if _State.debug or "--debug" in argv:
+            raise
+        click.echo(f"{command}: error: {error}", err=True)
+        sys.exit(error.exit_code)
+    except click.exceptions.Abort:
+        click.echo(f"{command}: error: aborted", err=True)
+        sys.exit(130)
+    except click.ClickException as error:
+        if isinstance(error, _NO_ARGS_HELP) or error.exit_code == 0:
+            error.show()
+            sys.exit(error.exit_code)
+        click.echo(f"{command}: error: {error.format_message()}", err=True)
+        sys.exit(2 if isinstance(error, click.UsageError) else error.exit_code)
+    except click.exceptions.Exit as exit_:
+        sys.exit(exit_.exit_code)
+    except KeyboardInterrupt:
+        click.echo(f"{command}: error: interrupted", err=True)
+        sys.exit(130)
+    except Exception as error:  # an internal bug: still one line, unless --debug
+        if _State.debug or "--debug" in argv:
+            raise
+        click.echo(f"{command}: error: internal error: {type(error).__name__}: {error} (rerun with --debug)", err=True)
+        sys.exit(1)
+
+
+if __name__ == "__main__":
+    main()
