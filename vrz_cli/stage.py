@@ -167,7 +167,10 @@ class Controller:
         return Usd.EditTarget(self.layer)
 
     def commit(self) -> None:
-        foreign = sorted(self._touched_layers - {self.layer.identifier})
+        # Only the asset's own files count: notices also name anonymous layers
+        # of other stages in the process, and the session layer is never saved.
+        asset_layers = {layer.identifier for layer in self._asset.all_layers() if not layer.anonymous}
+        foreign = sorted((self._touched_layers & asset_layers) - {self.layer.identifier})
         if foreign:
             self.discard()
             for identifier in foreign:

@@ -71,7 +71,7 @@ def validate_gltf_file(path: Path) -> list[Finding]:
         return [Finding(str(path), "error", str(error), "gltf-validator")]
     findings = []
     for message in report.messages:
-        severity = {0: "error", 1: "warning", 2: "info", 3: "info"}.get(message.severity, "info")
+        severity = message.severity if message.severity in ("error", "warning") else "info"
         where = f"{path}#{message.pointer}" if message.pointer else str(path)
         findings.append(Finding(where, severity, f"{message.code}: {message.message}", "gltf-validator"))
     return findings
