@@ -26,7 +26,7 @@ from . import quat
 from .errors import BadDataError, UsageError
 from .humanoid import Naming, Site, apply_humanoid_api, resolve_naming, site_names_for_tips, write_sites
 from .skeleton import Skeleton
-from .stage import Asset, StageSettings, prim_name_for
+from .stage import Asset, StageSettings, make_identifier
 from .units import detect_unit, meters_per_unit
 from .usdskel import MOTION_SCOPE, SKELETON_PRIM, read_skeleton, write_animation, write_skeleton
 
@@ -88,12 +88,7 @@ class ConvertedMotion:
 
 def clip_name_for(path: str | os.PathLike) -> str:
     """A SkelAnimation prim name for a file: its stem as an identifier (``01_01`` → ``clip_01_01``)."""
-    from pxr import Tf
-
-    stem = Path(path).stem
-    if not stem or not (stem[0].isalpha() or stem[0] == "_"):
-        stem = f"clip_{stem}"
-    return Tf.MakeValidIdentifier(stem)
+    return make_identifier(Path(path).stem, "clip_")
 
 
 def _rest_extent(bvh_file) -> float:
@@ -333,7 +328,3 @@ def _replace(options: ImportBvhOptions, **changes) -> ImportBvhOptions:
     from dataclasses import replace
 
     return replace(options, **changes)
-
-
-def asset_prim_name(path: str | os.PathLike) -> str:
-    return prim_name_for(Path(path).stem)

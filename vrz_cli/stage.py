@@ -45,12 +45,25 @@ _SUBLAYER_ORDER = ("speech", "graph", "motion", "musculature", "integument", "sk
 LAYER_FORMATS = ("usda", "usdc")
 
 
-def prim_name_for(name: str) -> str:
-    """The defaultPrim name for an asset name: a valid identifier, first letter upper case."""
+def make_identifier(text: str, prefix: str) -> str:
+    """A valid USD identifier from ``text``; ``prefix`` goes before a leading digit (``01_01`` → ``clip_01_01``)."""
     from pxr import Tf
 
-    identifier = Tf.MakeValidIdentifier(name) if name else "Humanoid"
+    if not text or not (text[0].isalpha() or text[0] == "_"):
+        text = f"{prefix}{text}"
+    return Tf.MakeValidIdentifier(text)
+
+
+def prim_name_for(name: str) -> str:
+    """The defaultPrim name for an asset name: a valid identifier, first letter upper case."""
+    identifier = make_identifier(name, "Humanoid_")
     return identifier[0].upper() + identifier[1:]
+
+
+def _umask() -> int:
+    current = os.umask(0)
+    os.umask(current)
+    return current
 
 
 def _atomic_export(layer, final_path: Path) -> None:
@@ -58,6 +71,8 @@ def _atomic_export(layer, final_path: Path) -> None:
     final_path = Path(final_path)
     handle, temp_name = tempfile.mkstemp(prefix=f".{final_path.stem}.", suffix=final_path.suffix, dir=final_path.parent)
     os.close(handle)
+    # mkstemp creates 0600 files; assets are shared files, so honour the umask.
+    os.chmod(temp_name, 0o666 & ~_umask())
     try:
         if not layer.Export(temp_name):
             raise BadDataError("could not write layer", where=final_path)
@@ -286,6 +301,7 @@ class Asset:
             raise UsageError(f"layer format must be one of {LAYER_FORMATS}, got {settings.motion_format!r}")
         folder.parent.mkdir(parents=True, exist_ok=True)
         staging = Path(tempfile.mkdtemp(prefix=f".{folder.name}.", dir=folder.parent))
+        os.chmod(staging, 0o777 & ~_umask())
         try:
             root = cls._write_new(staging, folder.name, settings)
             asset = cls(root)
