@@ -48,13 +48,9 @@ def reference_skeleton(loa: int) -> tuple[Skeleton, list[Site]]:
     skeleton = Skeleton(tuple(reference.joint_names), parents, translations, quat.identity((len(parents),)))
     sites = []
     for name, joint, offset in reference.sites:
-        kind = hanim.site_kind(name)
-        sites.append(Site(name, int(joint), np.asarray(offset, dtype=np.float64), _schema_site_kind(kind)))
+        kind = hanim.USD_SITE_KINDS.get(hanim.site_kind(name) or "other", "landmark")
+        sites.append(Site(name, int(joint), np.asarray(offset, dtype=np.float64), kind))
     return skeleton, sites
-
-
-def _schema_site_kind(kind: str) -> str:
-    return {"end_effector": "endEffector", "viewpoint": "viewpoint"}.get(kind, "landmark")
 
 
 def write_reference_skeleton(output: str | os.PathLike, options: ReferenceOptions = ReferenceOptions()) -> ReferenceResult:
