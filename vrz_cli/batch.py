@@ -47,7 +47,7 @@ class BatchOptions:
 @dataclass
 class BatchSummary:
     records: list[dict]
-    manifest: Path
+    manifest: Path | None
     elapsed_seconds: float
 
     @property
@@ -118,13 +118,17 @@ def run_batch(inputs, output_dir: str | os.PathLike, options: BatchOptions = Bat
     """Convert every input; see the module docstring for the guarantees."""
     started = time.perf_counter()
     output_dir = Path(output_dir)
-    output_dir.mkdir(parents=True, exist_ok=True)
     pairs = collect_inputs(inputs)
     if not pairs:
         raise UsageError("no .bvh files found in the inputs")
     import_options = replace(options.import_options, force=options.force)
-    manifest = options.manifest or output_dir / "manifest.jsonl"
-    partial = manifest.with_name(manifest.name + ".partial")
+    # One explicit file is a plain conversion; a manifest is for libraries.
+    is_library = len(pairs) > 1 or any(Path(item).is_dir() for item in inputs)
+    manifest = options.manifest or (output_dir / "manifest.jsonl" if is_library else None)
+    partial = Path(os.devnull)
+    if manifest is not None:
+        manifest.parent.mkdir(parents=True, exist_ok=True)
+        partial = manifest.with_name(manifest.name + ".partial")
     records: list[dict] = []
     pending: list[tuple[str, str]] = []
     for path, relative in pairs:
@@ -148,12 +152,13 @@ def run_batch(inputs, output_dir: str | os.PathLike, options: BatchOptions = Bat
         if progress is not None:
             progress.stop()
     records.sort(key=lambda record: record["input"])
-    temporary = manifest.with_name(f".{manifest.name}.tmp")
-    with open(temporary, "w", encoding="utf-8") as handle:
-        for record in records:
-            handle.write(json.dumps(record, sort_keys=True) + "\n")
-    os.replace(temporary, manifest)
-    partial.unlink(missing_ok=True)
+    if manifest is not None:
+        temporary = manifest.with_name(f".{manifest.name}.tmp")
+        with open(temporary, "w", encoding="utf-8") as handle:
+            for record in records:
+                handle.write(json.dumps(record, sort_keys=True) + "\n")
+        os.replace(temporary, manifest)
+        partial.unlink(missing_ok=True)
     return BatchSummary(records, manifest, time.perf_counter() - started)
 
 

@@ -119,7 +119,8 @@ def import_bvh_command(inputs, output_dir, into_asset, units, scale, up_axis, po
         for record in summary.records:
             if record["status"] == "error":
                 click.echo(f"vrz import-bvh: error: {record['error']}", err=True)
-        click.echo(f"vrz import-bvh: {len(summary.failed)} of {len(summary.records)} files failed", err=True)
+        if len(summary.records) > 1:
+            click.echo(f"vrz import-bvh: {len(summary.failed)} of {len(summary.records)} files failed", err=True)
         sys.exit(1)
 
 
@@ -275,36 +276,52 @@ def _command_name(argv: list[str]) -> str:
     return f"vrz {names[0]}"
 
 
-def main(argv: list[str] | None = None) -> None:
-    """Entry point: run the click group and map errors to one-line messages and exit codes."""
-    argv = list(sys.argv[1:] if argv is None else argv)
+def _run(argv: list[str]) -> int:
+    """Run the command line ``argv``; returns the exit code after printing any error as one line."""
     command = _command_name(argv)
+    debug = "--debug" in argv
     try:
-        cli.main(args=argv, prog_name="vrz", standalone_mode=False)
+        result = click.Group.main(cli, args=argv, prog_name="vrz", standalone_mode=False)
+        return result if isinstance(result, int) else 0
     except VrzError as error:
-        if _State.debug or "--debug" in argv:
+        if debug:
             raise
         click.echo(f"{command}: error: {error}", err=True)
-        sys.exit(error.exit_code)
+        return error.exit_code
     except click.exceptions.Abort:
         click.echo(f"{command}: error: aborted", err=True)
-        sys.exit(130)
+        return 130
     except click.ClickException as error:
-        if isinstance(error, _NO_ARGS_HELP) or error.exit_code == 0:
+        if isinstance(error, _NO_ARGS_HELP):
             error.show()
-            sys.exit(error.exit_code)
+            return 2
         click.echo(f"{command}: error: {error.format_message()}", err=True)
-        sys.exit(2 if isinstance(error, click.UsageError) else error.exit_code)
+        return 2 if isinstance(error, click.UsageError) else error.exit_code
     except click.exceptions.Exit as exit_:
-        sys.exit(exit_.exit_code)
+        return exit_.exit_code
     except KeyboardInterrupt:
         click.echo(f"{command}: error: interrupted", err=True)
-        sys.exit(130)
+        return 130
     except Exception as error:  # an internal bug: still one line, unless --debug
-        if _State.debug or "--debug" in argv:
+        if debug:
             raise
         click.echo(f"{command}: error: internal error: {type(error).__name__}: {error} (rerun with --debug)", err=True)
-        sys.exit(1)
+        return 1
+
+
+def _main_method(self, args=None, prog_name=None, complete_var=None, standalone_mode=True, **extra):
+    # click's CliRunner and the console script both call cli.main(); routing it
+    # through _run gives both the same one-line errors and exit codes.
+    argv = list(sys.argv[1:] if args is None else args)
+    sys.exit(_run(argv))
+
+
+cli.main = _main_method.__get__(cli)
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Console entry point."""
+    sys.exit(_run(list(sys.argv[1:] if argv is None else argv)))
 
 
 if __name__ == "__main__":

@@ -408,5 +408,9 @@ class Asset:
 
 
 def _first_line(error: Exception) -> str:
-    text = str(error).strip().splitlines()
-    return text[0] if text else type(error).__name__
+    """The human part of a Tf error: the quoted message after the C++ location."""
+    lines = str(error).strip().splitlines()
+    text = lines[0] if lines else type(error).__name__
+    if " : " in text:
+        text = text.rsplit(" : ", 1)[1].strip().strip("'")
+    return text

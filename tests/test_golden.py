@@ -1,0 +1,120 @@
+"""Golden tests: every case folder in tests/golden/ is one CLI session with expected outputs.
+
+A case is ``tests/golden/<case>/`` with
+
+* ``case.toml``: ``description`` and ``[[steps]]`` with ``args`` (the vrz
+  arguments, run in-process with click's CliRunner, in a scratch folder that
+  holds a copy of the case's ``input/``);
+* ``expected/``: ``session.txt`` (each step's arguments, exit code, stdout
+  and stderr), one ``<asset>.flat.usda`` per asset written (the composed stage
+  flattened), ``<file>.gltf.json`` per GLB (its JSON chunk, without the
+  binary) and every BVH written.
+
+Texts are normalised: the scratch folder becomes ``<tmp>``, floats are
+written with 6 significant digits (so the last bits of float32 maths on
+another CPU don't matter) and ``-0`` is ``0``. ``pytest --update-golden``
+rewrites ``expected/``.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+import shutil
+import struct
+import tomllib
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+from vrz_cli.cli import cli
+
+GOLDEN = Path(__file__).resolve().parent / "golden"
+CASES = sorted(path.name for path in GOLDEN.iterdir() if (path / "case.toml").is_file())
+_FLOAT = re.compile(r"(?<![\w.])-?(?:\d+\.\d*|\.\d+|\d+)(?:[eE][-+]?\d+)?(?![\w.])")
+
+
+def _format_number(match: re.Match) -> str:
+    text = match.group(0)
+    if re.fullmatch(r"-?\d+", text):
+        return "0" if text == "-0" else text
+    value = float(text)
+    formatted = f"{value:.6g}"
+    return "0" if formatted in ("-0", "0") else formatted
+
+
+def normalise(text: str, scratch: Path) -> str:
+    text = text.replace(str(scratch), "<tmp>")
+    return _FLOAT.sub(_format_number, text)
+
+
+def _glb_json(path: Path) -> dict:
+    data = path.read_bytes()
+    json_length = struct.unpack_from("<I", data, 12)[0]
+    return json.loads(data[20:20 + json_length])
+
+
+def _collect_outputs(scratch: Path) -> dict[str, str]:
+    from pxr import Usd
+
+    outputs: dict[str, str] = {}
+    for path in sorted(scratch.rglob("*")):
+        relative = path.relative_to(scratch)
+        if relative.parts[0] == "input" or not path.is_file():
+            continue
+        if path.suffix == ".usda" and path.parent.name == path.stem:
+            stage = Usd.Stage.Open(str(path))
+            flat = stage.Flatten().ExportToString()
+            outputs[f"{relative}.flat.usda"] = normalise(flat, scratch)
+        elif path.suffix == ".glb":
+            text = json.dumps(_glb_json(path), indent=1, sort_keys=True)
+            outputs[f"{relative}.gltf.json"] = normalise(text, scratch) + "\n"
+        elif path.suffix == ".bvh":
+            outputs[str(relative)] = normalise(path.read_text(), scratch)
+        elif path.suffix == ".jsonl":
+            outputs[str(relative)] = normalise(path.read_text(), scratch)
+    return outputs
+
+
+def _run_case(case: str, scratch: Path, monkeypatch) -> dict[str, str]:
+    spec = tomllib.loads((GOLDEN / case / "case.toml").read_text())
+    if (GOLDEN / case / "input").is_dir():
+        shutil.copytree(GOLDEN / case / "input", scratch / "input")
+    monkeypatch.chdir(scratch)
+    runner = CliRunner()
+    session = []
+    for step in spec["steps"]:
+        result = runner.invoke(cli, step["args"], catch_exceptions=False)
+        session.append(
+            f"$ vrz {' '.join(step['args'])}\nexit: {result.exit_code}\n--- stdout\n{result.stdout}--- stderr\n{result.stderr}"
+        )
+    outputs = _collect_outputs(scratch)
+    outputs["session.txt"] = normalise("\n".join(session), scratch)
+    return outputs
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_golden(case, tmp_path, monkeypatch, update_golden):
+    scratch = tmp_path / "work"
+    scratch.mkdir()
+    outputs = _run_case(case, scratch, monkeypatch)
+    expected_dir = GOLDEN / case / "expected"
+    if update_golden:
+        if expected_dir.exists():
+            shutil.rmtree(expected_dir)
+        for name, text in outputs.items():
+            target = expected_dir / name
+            target.parent.mkdir(parents=True, exist_ok=True)
+            target.write_text(text)
+        return
+    expected = {str(path.relative_to(expected_dir)): path.read_text() for path in sorted(expected_dir.rglob("*")) if path.is_file()}
+    assert sorted(outputs) == sorted(expected), "the set of output files changed (pytest --update-golden regenerates)"
+    for name in expected:
+        assert outputs[name] == expected[name], f"{case}/{name} differs from the golden file"
+
+
+def test_golden_cases_exist():
+    assert len(CASES) >= 5
+    for case in CASES:
+        assert (GOLDEN / case / "expected" / "session.txt").is_file(), f"{case} has no expected output"
