@@ -29,17 +29,16 @@ def identity(shape: tuple[int, ...] = ()) -> np.ndarray:
 
 def multiply(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Hamilton product ``a * b`` (rotation ``b`` first, then ``a``)."""
-    ax, ay, az, aw = np.moveaxis(np.asarray(a, dtype=np.float64), -1, 0)
-    bx, by, bz, bw = np.moveaxis(np.asarray(b, dtype=np.float64), -1, 0)
-    return np.stack(
-        (
-            aw * bx + ax * bw + ay * bz - az * by,
-            aw * by - ax * bz + ay * bw + az * bx,
-            aw * bz + ax * by - ay * bx + az * bw,
-            aw * bw - ax * bx - ay * by - az * bz,
-        ),
-        axis=-1,
-    )
+    a = np.asarray(a, dtype=np.float64)
+    b = np.asarray(b, dtype=np.float64)
+    ax, ay, az, aw = a[..., 0], a[..., 1], a[..., 2], a[..., 3]
+    bx, by, bz, bw = b[..., 0], b[..., 1], b[..., 2], b[..., 3]
+    result = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    result[..., 0] = aw * bx + ax * bw + ay * bz - az * by
+    result[..., 1] = aw * by - ax * bz + ay * bw + az * bx
+    result[..., 2] = aw * bz + ax * by - ay * bx + az * bw
+    result[..., 3] = aw * bw - ax * bx - ay * by - az * bz
+    return result
 
 
 def conjugate(q: np.ndarray) -> np.ndarray:
@@ -146,8 +145,9 @@ def to_euler(q: np.ndarray, order: str) -> np.ndarray:
     """Euler angles in radians such that ``from_euler(to_euler(q, o), o)`` is ±q.
 
     Only Tait–Bryan orders (three distinct axes) are supported; those are what
-    BVH files use. The middle angle lies in [-π/2, π/2]. Near gimbal lock the
-    split between the outer angles is arbitrary but the rotation is exact.
+    BVH files use. The middle angle lies in [-π/2, π/2]. At gimbal lock the
+    outer angles are not separable; the last is set to 0 and the first takes
+    the whole rotation about the now-shared axis, so the rotation stays exact.
     """
     order = order.upper()
     if len(order) != 3 or len(set(order)) != 3:
@@ -155,9 +155,11 @@ def to_euler(q: np.ndarray, order: str) -> np.ndarray:
     i, j, k = (_AXIS_INDEX[name] for name in order)
     sign = 1.0 if (j - i) % 3 == 1 else -1.0
     m = to_matrix(q)
-    first = np.arctan2(-sign * m[..., j, k], m[..., k, k])
-    middle = np.arctan2(sign * m[..., i, k], np.hypot(m[..., i, i], m[..., i, j]))
-    last = np.arctan2(-sign * m[..., i, j], m[..., i, i])
+    cos_middle = np.hypot(m[..., i, i], m[..., i, j])
+    middle = np.arctan2(sign * m[..., i, k], cos_middle)
+    locked = cos_middle < 1e-10
+    first = np.where(locked, np.arctan2(sign * m[..., k, j], m[..., j, j]), np.arctan2(-sign * m[..., j, k], m[..., k, k]))
+    last = np.where(locked, 0.0, np.arctan2(-sign * m[..., i, j], m[..., i, i]))
     return np.stack((first, middle, last), axis=-1)
 
 
