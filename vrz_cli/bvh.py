@@ -1009,17 +1009,7 @@ def _euler_for_order(rotations: np.ndarray, order: str) -> np.ndarray:
     """Angles (radians) for ``order`` such that ``from_euler(angles, order)`` is ±``rotations``."""
     if len(order) != 3:
         return _partial_euler(rotations, order)
-    angles = quat.to_euler(rotations, order)
-    # At exact gimbal lock both arctan2 arguments of the outer angles vanish
-    # and quat.to_euler's last angle is noise. Any first angle is valid there
-    # as long as the last one makes up the rest, so the last angle is taken
-    # from what the first two rotations leave over; elsewhere this gives the
-    # same angle.
-    leading = quat.from_euler(angles[..., :2], order[:2])
-    remainder = quat.multiply(quat.conjugate(leading), rotations)
-    last_axis = _AXES.index(order[2])
-    angles[..., 2] = _wrap_angle(2.0 * np.arctan2(remainder[..., last_axis], remainder[..., 3]))
-    return angles
+    return quat.to_euler(rotations, order)
 
 
 # ---------------------------------------------------------------------------
