@@ -29,14 +29,23 @@ class _State:
     debug = False
 
 
+class _StderrHandler(logging.Handler):
+    """Writes to whatever ``sys.stderr`` is at the time of the record (CliRunner swaps it)."""
+
+    def emit(self, record: logging.LogRecord) -> None:
+        try:
+            sys.stderr.write(self.format(record) + "\n")
+        except Exception:
+            self.handleError(record)
+
+
 def _setup_logging(verbose: int, quiet: bool) -> None:
     level = logging.WARNING if quiet else (logging.DEBUG if verbose > 1 else logging.INFO)
-    handler = logging.StreamHandler(sys.stderr)
+    handler = _StderrHandler()
     handler.setFormatter(logging.Formatter("vrz: %(levelname)s: %(message)s"))
-    root = logging.getLogger("vrz_cli")
-    root.handlers[:] = [handler]
-    root.setLevel(level)
-    root.propagate = False
+    package_logger = logging.getLogger("vrz_cli")
+    package_logger.handlers[:] = [handler]
+    package_logger.setLevel(level)
 
 
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})

@@ -21,7 +21,7 @@ from . import quat
 from .errors import BadDataError, UsageError
 from .stage import Asset
 from .units import UNITS
-from .usdskel import MOTION_SCOPE, read_animation, read_skeleton
+from .usdskel import read_animation, read_skeleton
 
 _ROOT_CHANNELS = ("Xposition", "Yposition", "Zposition", "Zrotation", "Xrotation", "Yrotation")
 _JOINT_CHANNELS = ("Zrotation", "Xrotation", "Yrotation")

@@ -33,7 +33,6 @@ import logging
 import math
 import os
 import struct
-import tempfile
 import urllib.parse
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -711,16 +710,11 @@ class GltfBuilder:
 
     def write_glb(self, path: str | os.PathLike) -> Path:
         """Write the GLB atomically: a temporary file in the same folder, then ``os.replace``."""
+        from .atomic import write_bytes
+
         destination = Path(path)
         glb = self.to_glb()
-        handle, temporary = tempfile.mkstemp(prefix=f".{destination.name}.", suffix=".tmp", dir=destination.parent or Path("."))
-        try:
-            with os.fdopen(handle, "wb") as stream:
-                stream.write(glb)
-            os.replace(temporary, destination)
-        except BaseException:
-            Path(temporary).unlink(missing_ok=True)
-            raise
+        write_bytes(destination, glb)
         logger.debug("wrote %s (%d bytes)", destination, len(glb))
         return destination
 

@@ -7,7 +7,6 @@ to the asset folder so the output is the same wherever the asset lives.
 from __future__ import annotations
 
 import os
-from pathlib import Path
 
 from .schemas import ACTION_LINE, HANIM_HUMANOID_API, HANIM_SITE, MOTION_GRAPH, SPEECH, VISEME_SET_API
 from .stage import Asset

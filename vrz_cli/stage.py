@@ -34,6 +34,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Iterator
 
+from .atomic import atomic_output, make_folder
 from .errors import BadDataError, LayerPermissionError, UsageError
 
 logger = logging.getLogger(__name__)
@@ -60,27 +61,11 @@ def prim_name_for(name: str) -> str:
     return identifier[0].upper() + identifier[1:]
 
 
-def _umask() -> int:
-    current = os.umask(0)
-    os.umask(current)
-    return current
-
-
 def _atomic_export(layer, final_path: Path) -> None:
     """Write ``layer`` to ``final_path`` through a temporary file and a rename."""
-    final_path = Path(final_path)
-    handle, temp_name = tempfile.mkstemp(prefix=f".{final_path.stem}.", suffix=final_path.suffix, dir=final_path.parent)
-    os.close(handle)
-    # mkstemp creates 0600 files; assets are shared files, so honour the umask.
-    os.chmod(temp_name, 0o666 & ~_umask())
-    try:
-        if not layer.Export(temp_name):
+    with atomic_output(final_path) as temporary:
+        if not layer.Export(str(temporary)):
             raise BadDataError("could not write layer", where=final_path)
-        os.replace(temp_name, final_path)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(temp_name)
-        raise
 
 
 @dataclass
@@ -300,8 +285,7 @@ class Asset:
         if settings.motion_format not in LAYER_FORMATS:
             raise UsageError(f"layer format must be one of {LAYER_FORMATS}, got {settings.motion_format!r}")
         folder.parent.mkdir(parents=True, exist_ok=True)
-        staging = Path(tempfile.mkdtemp(prefix=f".{folder.name}.", dir=folder.parent))
-        os.chmod(staging, 0o777 & ~_umask())
+        staging = make_folder(tempfile.mkdtemp(prefix=f".{folder.name}.", dir=folder.parent))
         try:
             root = cls._write_new(staging, folder.name, settings)
             asset = cls(root)
