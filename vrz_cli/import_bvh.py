@@ -125,6 +125,7 @@ def convert_bvh(bvh_file, options: ImportBvhOptions) -> ConvertedMotion:
         bvh_file, position_channels=options.position_channels, scale=scale
     )
     rest_translations = bvh_file.offsets * scale
+    _check_lengths(bvh_file, scale, rest_translations, local_translations)
     rest_rotations = np.tile(quat.IDENTITY, (len(bvh_file.joint_names), 1))
     if options.up_axis == "Z":
         # BVH is Y up; rotating the roots by +90° about X maps +Y to +Z.
@@ -152,6 +153,33 @@ def convert_bvh(bvh_file, options: ImportBvhOptions) -> ConvertedMotion:
         unit=unit,
         channels=bvh_file.channels,
     )
+
+
+# Nothing a motion-capture skeleton does needs coordinates beyond 100 km; past
+# that, float32 storage (USD, glTF) loses the motion or overflows.
+_MAX_COORDINATE_M = 1e5
+
+
+def _check_lengths(bvh_file, scale: float, rest_translations: np.ndarray, local_translations: np.ndarray) -> None:
+    tips = np.array([site.offset for site in bvh_file.end_sites], dtype=np.float64).reshape(-1, 3) * scale
+    checks = (
+        ("an OFFSET", rest_translations, bvh_file.joint_lines),
+        ("an End Site OFFSET", tips, tuple(site.line for site in bvh_file.end_sites)),
+    )
+    for label, values, lines in checks:
+        if not values.size:
+            continue
+        magnitudes = np.max(np.abs(values), axis=-1)
+        bad = np.flatnonzero(~(magnitudes <= _MAX_COORDINATE_M))
+        if bad.size:
+            raise BadDataError(f"{label} is out of range ({float(magnitudes[bad[0]])!r} m after unit conversion)",
+                               where=bvh_file.source, line=lines[bad[0]] if len(lines) > bad[0] else None)
+    if local_translations.size:
+        per_frame = np.max(np.abs(local_translations), axis=(1, 2))
+        bad = np.flatnonzero(~(per_frame <= _MAX_COORDINATE_M))
+        if bad.size:
+            raise BadDataError(f"a position channel is out of range ({float(per_frame[bad[0]])!r} m after unit conversion)",
+                               where=bvh_file.source, line=bvh_file.motion_line + int(bad[0]))
 
 
 def _layer_format(options: ImportBvhOptions, motion: ConvertedMotion) -> str:

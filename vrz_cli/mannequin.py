@@ -268,11 +268,21 @@ def atlas_uvs(points: np.ndarray, triangles: np.ndarray) -> tuple[np.ndarray, np
     """
     import xatlas
 
-    points = np.ascontiguousarray(points, dtype=np.float32)
+    points = np.asarray(points, dtype=np.float64)
     triangles = np.asarray(triangles)
     if triangles.size and (triangles.min() < 0 or triangles.max() >= len(points)):
         raise BadDataError(f"triangle indices outside 0..{len(points) - 1}: {triangles.min()!r}..{triangles.max()!r}")
-    mapping, new_triangles, uvs = xatlas.parametrize(points, np.ascontiguousarray(triangles, dtype=np.uint32))
+    if not np.all(np.isfinite(points)):
+        raise BadDataError("mesh points are not finite; cannot unwrap UVs")
+    # UVs do not depend on scale, and xatlas works in float32: unwrap a copy
+    # centred in a unit box so huge or tiny models neither overflow nor
+    # underflow (xatlas loops forever on such input).
+    centre = 0.5 * (points.max(axis=0) + points.min(axis=0)) if len(points) else np.zeros(3)
+    extent = float(np.ptp(points, axis=0).max()) if len(points) else 0.0
+    unit_points = (points - centre) / (extent if extent > 0 else 1.0)
+    mapping, new_triangles, uvs = xatlas.parametrize(
+        np.ascontiguousarray(unit_points, dtype=np.float32), np.ascontiguousarray(triangles, dtype=np.uint32)
+    )
     uvs = np.clip(np.asarray(uvs, dtype=np.float64), 0.0, 1.0)
     return np.asarray(mapping, dtype=np.int64), np.asarray(new_triangles, dtype=np.int64), uvs
 
