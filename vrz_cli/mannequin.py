@@ -101,6 +101,11 @@ _NUB_RADIUS = 0.6
 _MIN_AREA = 1e-9
 
 
+# The mannequin is untextured: a coarse atlas packs twice as fast and is plenty
+# for painting or baking onto later.
+_MANNEQUIN_ATLAS_TEXELS = 256
+
+
 @dataclass(frozen=True)
 class MannequinMesh:
     """A skinned triangle mesh in skel space at the rest pose.
@@ -239,7 +244,7 @@ def build_mannequin(
 
     uvs = None
     if with_uvs:
-        mapping, triangles, uvs = atlas_uvs(points, triangles)
+        mapping, triangles, uvs = atlas_uvs(points, triangles, resolution=_MANNEQUIN_ATLAS_TEXELS)
         points, normals = points[mapping], normals[mapping]
         joint_indices, joint_weights = joint_indices[mapping], joint_weights[mapping]
         piece_joint = piece_joint[mapping]
@@ -256,7 +261,7 @@ def build_mannequin(
     )
 
 
-def atlas_uvs(points: np.ndarray, triangles: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def atlas_uvs(points: np.ndarray, triangles: np.ndarray, *, resolution: int | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """UV-unwrap a triangle mesh with xatlas.
 
     ``points`` (V, 3) in any units, ``triangles`` (T, 3) vertex indices.
@@ -265,6 +270,8 @@ def atlas_uvs(points: np.ndarray, triangles: np.ndarray) -> tuple[np.ndarray, np
     ``vertex_mapping[i]`` (seams split vertices), ``new_triangles[t]`` is
     triangle ``t`` in the same order, and ``uvs`` are xatlas' atlas
     coordinates divided by the atlas size, so they lie in [0, 1].
+    ``resolution`` caps the packed atlas size in texels (xatlas' default
+    packs finer and takes about twice as long).
     """
     import xatlas
 
@@ -280,9 +287,13 @@ def atlas_uvs(points: np.ndarray, triangles: np.ndarray) -> tuple[np.ndarray, np
     centre = 0.5 * (points.max(axis=0) + points.min(axis=0)) if len(points) else np.zeros(3)
     extent = float(np.ptp(points, axis=0).max()) if len(points) else 0.0
     unit_points = (points - centre) / (extent if extent > 0 else 1.0)
-    mapping, new_triangles, uvs = xatlas.parametrize(
-        np.ascontiguousarray(unit_points, dtype=np.float32), np.ascontiguousarray(triangles, dtype=np.uint32)
-    )
+    atlas = xatlas.Atlas()
+    atlas.add_mesh(np.ascontiguousarray(unit_points, dtype=np.float32), np.ascontiguousarray(triangles, dtype=np.uint32))
+    pack_options = xatlas.PackOptions()
+    if resolution is not None:
+        pack_options.resolution = int(resolution)
+    atlas.generate(xatlas.ChartOptions(), pack_options)
+    mapping, new_triangles, uvs = atlas[0]
     uvs = np.clip(np.asarray(uvs, dtype=np.float64), 0.0, 1.0)
     return np.asarray(mapping, dtype=np.int64), np.asarray(new_triangles, dtype=np.int64), uvs
 
