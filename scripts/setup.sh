@@ -5,7 +5,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-apt_packages=(g++ nodejs npm libtinygltf-dev nlohmann-json3-dev libstb-dev)
+apt_packages=(g++ nodejs npm libtinygltf-dev nlohmann-json3-dev libstb-dev
+              espeak-ng libespeak-ng1 festival festvox-kallpc16k)
 missing=()
 for package in "${apt_packages[@]}"; do
   dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" || missing+=("$package")
