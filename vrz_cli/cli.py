@@ -194,6 +194,44 @@ def export_gltf_command(asset, output, clip, all_clips, skin, validate) -> None:
                + (f", validator: {result.validator_errors} errors, {result.validator_warnings} warnings" if validate else ""))
 
 
+# -- retarget -----------------------------------------------------------------
+@cli.command("retarget")
+@click.argument("source", type=click.Path(exists=True, path_type=Path))
+@click.option("--to", "target", required=True, type=click.Path(exists=True, path_type=Path), help="Target asset (its skeleton).")
+@click.option("--map", "mapping_file", type=click.Path(exists=True, dir_okay=False), help="TOML [joints] target = \"source\" pairs.")
+@click.option("--clip", help="Source clip name (default: the bound clip).")
+@click.option("--all-clips", is_flag=True, help="Retarget every clip of the source.")
+@click.option("--ground-height", type=float, help="Source ground height in metres (default: lowest foot in the first frames).")
+@click.option("--no-cleanup", is_flag=True, help="Skip footskate cleanup.")
+@click.option("--report", is_flag=True, help="Print the measurements and write OUT/retarget-report.json.")
+@click.option("-o", "--output", required=True, type=click.Path(path_type=Path))
+@click.option("--force", is_flag=True)
+def retarget_command(source, target, mapping_file, clip, all_clips, ground_height, no_cleanup, report, output, force) -> None:
+    """Retarget clips of SOURCE onto the skeleton of --to; OUT is the target asset with the new clips."""
+    from .errors import UsageError
+    from .retarget_step import RetargetOptions, retarget
+
+    if clip and all_clips:
+        raise UsageError("give --clip or --all-clips, not both")
+    result = retarget(source, target, output, RetargetOptions(clip=clip, all_clips=all_clips, mapping_file=mapping_file,
+                                                              ground_height=ground_height, cleanup=not no_cleanup,
+                                                              report=report, force=force))
+    for entry in result.report["clips"]:
+        click.echo(f"{result.asset_path}: clip {entry['clip']}_retargeted ({entry['frames']} frames, leg ratio {entry['leg_ratio']:.3f})")
+        if report:
+            for side, slip in sorted(entry["foot_slip"].items()):
+                click.echo(f"  {side} foot slip during contact: {slip['target_before_mps']:.4f} m/s before cleanup, "
+                           f"{slip['target_after_mps']:.4f} after (source {slip.get('source_mps', float('nan')):.4f})")
+            click.echo(f"  bone length error {entry['bone_length_error_m']:.2e} m, end-effector error "
+                       f"{entry['end_effector_error_per_leg_length']:.3f} leg lengths")
+    first = result.report["clips"][0] if result.report["clips"] else {}
+    unmapped = first.get("unmapped_target_joints", [])
+    ambiguous = first.get("ambiguous_target_joints", [])
+    click.echo(f"unmapped target joints ({len(unmapped)}): {', '.join(unmapped) or 'none'}")
+    if ambiguous:
+        click.echo(f"ambiguous target joints ({len(ambiguous)}): {', '.join(ambiguous)}")
+
+
 # -- validate ----------------------------------------------------------------
 @cli.command("validate")
 @click.argument("paths", nargs=-1, required=True, type=click.Path(exists=True, path_type=Path))

@@ -1,0 +1,310 @@
+"""The ``retarget`` step: clips of a source asset onto a target asset's skeleton.
+
+The output is a copy of the target asset (assembled in a staging folder and
+renamed into place) whose motion layer holds the retargeted clips, each a
+SkelAnimation over the target's joints with per-foot contact flags as bool
+time samples (``vrz:contact:left``/``right``). Joint correspondence comes from
+the H-Anim names both skeletons carry, or a TOML file of explicit pairs::
+
+    [joints]
+    TargetHips = "SourceHips"     # target joint = source joint
+
+Source clips at another frame rate are resampled (slerp) to the target's
+time codes per second. With ``report`` the measurements are written to
+``<output>/retarget-report.json``.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import os
+import shutil
+import tempfile
+import time
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from . import quat
+from .atomic import make_folder, write_text
+from .errors import BadDataError, UsageError
+from .export_bvh import animation_in_skeleton_order, find_skeleton_prim
+from .retarget import (
+    cleanup_footskate,
+    contact_slip,
+    correspond,
+    detect_contacts,
+    foot_joints,
+    leg_length,
+    transfer,
+)
+from .skeleton import forward_kinematics
+from .stage import Asset
+from .usdskel import MOTION_SCOPE, read_animation, read_skeleton, write_animation
+
+logger = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class RetargetOptions:
+    """``clip``: one source clip (default: the bound one); ``all_clips``: every clip;
+    ``mapping_file``: explicit joint pairs; ``ground_height``: source ground (metres,
+    default: the lowest foot joint over the first frames); ``cleanup``: footskate
+    cleanup; ``report``: write ``retarget-report.json``."""
+
+    clip: str | None = None
+    all_clips: bool = False
+    mapping_file: str | None = None
+    ground_height: float | None = None
+    cleanup: bool = True
+    report: bool = False
+    force: bool = False
+
+
+@dataclass(frozen=True)
+class RetargetStepResult:
+    asset_path: Path
+    clips: list[str]
+    report: dict
+
+
+def _hanim_names(skel_prim, count: int) -> tuple[str, ...]:
+    attribute = skel_prim.GetAttribute("hanim:joints")
+    names = list(attribute.Get() or []) if attribute else []
+    return tuple(names) if len(names) == count else ("",) * count
+
+
+def load_pair_file(path, source_names, target_names) -> dict[str, str]:
+    """Explicit target → source joint pairs from TOML, every name checked against its skeleton."""
+    path = Path(path)
+    text = path.read_text(encoding="utf-8")
+    try:
+        document = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
+        raise BadDataError(f"bad TOML: {error}", where=path) from None
+    pairs = document.get("joints")
+    if not isinstance(pairs, dict) or not pairs:
+        raise BadDataError("mapping file needs a [joints] table of target = \"source\" pairs", where=path)
+    lines = text.splitlines()
+
+    def line_of(key: str) -> int | None:
+        for number, line in enumerate(lines, start=1):
+            stripped = line.strip()
+            if stripped.startswith((key, f'"{key}"')) and "=" in stripped:
+                return number
+        return None
+
+    for target_name, source_name in pairs.items():
+        if target_name not in target_names:
+            raise BadDataError(f"target joint {target_name!r} does not exist", where=path, line=line_of(target_name))
+        if not isinstance(source_name, str) or source_name not in source_names:
+            raise BadDataError(f"source joint {source_name!r} does not exist", where=path, line=line_of(target_name))
+    return dict(pairs)
+
+
+def _source_clips(asset: Asset, skel_prim, options: RetargetOptions) -> list:
+    from pxr import UsdSkel
+
+    from .export_bvh import find_clip
+
+    if options.all_clips:
+        clips = [prim for prim in asset.stage.Traverse() if prim.IsA(UsdSkel.Animation)]
+        if not clips:
+            raise BadDataError("source asset has no clips", where=asset.root_path)
+        return clips
+    return [find_clip(asset, skel_prim, options.clip)]
+
+
+def resample(translations: np.ndarray, rotations: np.ndarray, source_rate: float, target_rate: float):
+    """Resample (F, J, ·) joint arrays from ``source_rate`` to ``target_rate`` frames per second."""
+    if abs(source_rate - target_rate) < 1e-9:
+        return translations, rotations
+    duration = (translations.shape[0] - 1) / source_rate
+    times = np.arange(0.0, duration + 0.5 / target_rate, 1.0 / target_rate)
+    position = np.clip(times * source_rate, 0, translations.shape[0] - 1)
+    lower = np.floor(position).astype(np.int64)
+    upper = np.minimum(lower + 1, translations.shape[0] - 1)
+    fraction = (position - lower)[:, None, None]
+    new_translations = translations[lower] + fraction * (translations[upper] - translations[lower])
+    new_rotations = quat.slerp(rotations[lower], rotations[upper], np.broadcast_to(fraction[..., 0], rotations[lower].shape[:-1]))
+    return new_translations, quat.make_continuous(new_rotations)
+
+
+def _ground(positions: np.ndarray, feet: dict, frame_rate: float) -> float:
+    """Lowest foot joint (ankles and their descendants' tips are not known here) over the first 0.5 s."""
+    if not feet:
+        return float(positions[: max(1, int(frame_rate * 0.5)), :, 1].min())
+    ankles = [chain[2] for chain in feet.values()]
+    return float(positions[: max(1, int(frame_rate * 0.5)), ankles, 1].min())
+
+
+def retarget(source_path, target_path, output, options: RetargetOptions = RetargetOptions()) -> RetargetStepResult:
+    """Retarget clips of ``source_path`` onto ``target_path``; write the result to ``output``."""
+    from pxr import UsdGeom
+
+    source_asset, target_asset = Asset.open(source_path), Asset.open(target_path)
+    source_prim, target_prim = find_skeleton_prim(source_asset), _target_skeleton(target_asset)
+    source, target = read_skeleton(source_prim), read_skeleton(target_prim)
+    for asset in (source_asset, target_asset):
+        if str(UsdGeom.GetStageUpAxis(asset.stage)) != "Y" or abs(UsdGeom.GetStageMetersPerUnit(asset.stage) - 1.0) > 1e-9:
+            raise UsageError("retarget needs Y-up assets in metres (import with --up-axis Y)", where=asset.root_path)
+    source_hanim, target_hanim = _hanim_names(source_prim, source.joint_count), _hanim_names(target_prim, target.joint_count)
+    explicit = load_pair_file(options.mapping_file, source.joint_names, target.joint_names) if options.mapping_file else None
+    correspondence = correspond(source.joint_names, source_hanim, target.joint_names, target_hanim, explicit)
+    if not correspondence.pairs:
+        raise BadDataError("the skeletons have no joints in common (no shared H-Anim names; give --map)", where=target_asset.root_path)
+    pairs = correspondence.pairs
+    source_root = pairs.get(int(np.flatnonzero(target.parents < 0)[0]), int(np.flatnonzero(source.parents < 0)[0]))
+    target_root = next((t for t, s in pairs.items() if s == source_root), int(np.flatnonzero(target.parents < 0)[0]))
+    if explicit is None and "humanoid_root" in target_hanim and "humanoid_root" in source_hanim:
+        target_root, source_root = target_hanim.index("humanoid_root"), source_hanim.index("humanoid_root")
+    source_feet, target_feet = foot_joints(source_hanim), foot_joints(target_hanim)
+    source_leg = leg_length(source, source_hanim) if source_feet else source.height() / 2
+    target_leg = leg_length(target, target_hanim) if target_feet else target.height() / 2
+    leg_ratio = target_leg / source_leg
+    target_rate = target_asset.time_codes_per_second
+    source_rate = source_asset.time_codes_per_second
+    _, target_rest_positions = forward_kinematics(target.parents, target.rest_rotations[None], target.rest_translations[None])
+    target_ground = _ground(target_rest_positions, target_feet, 1.0)
+
+    results = []
+    for clip_prim in _source_clips(source_asset, source_prim, options):
+        started = time.perf_counter()
+        animation = read_animation(clip_prim)
+        translations, rotations = animation_in_skeleton_order(animation, source.joint_paths(), source)
+        if translations.shape[0] == 0 or not animation["joints"]:
+            raise BadDataError("source clip has zero frames", where=str(clip_prim.GetPath()))
+        if not (np.all(np.isfinite(translations)) and np.all(np.isfinite(rotations))):
+            raise BadDataError("source clip contains NaN or infinite values", where=str(clip_prim.GetPath()))
+        _, source_positions = forward_kinematics(source.parents, rotations, translations)
+        source_ground = options.ground_height if options.ground_height is not None else _ground(source_positions, source_feet, source_rate)
+        new_translations, new_rotations = transfer(
+            source, translations, rotations, target, correspondence, source_root=source_root, target_root=target_root,
+            leg_ratio=leg_ratio, source_ground=source_ground, target_ground=target_ground,
+        )
+        new_translations, new_rotations = resample(new_translations, new_rotations, source_rate, target_rate)
+        _, before_positions = forward_kinematics(target.parents, new_rotations, new_translations)
+        contacts: dict[str, np.ndarray] = {}
+        if options.cleanup and target_feet:
+            new_rotations, contacts = cleanup_footskate(target, new_translations, new_rotations, target_feet, target_rate,
+                                                        target_leg, target_ground)
+        elif target_feet:
+            contacts = {side: detect_contacts(before_positions[:, chain[2]], target_rate, target_leg, target_ground)
+                        for side, chain in target_feet.items()}
+        _, after_positions = forward_kinematics(target.parents, new_rotations, new_translations)
+        seconds = time.perf_counter() - started
+        report = _measure(source, target, source_positions, before_positions, after_positions, source_feet, target_feet,
+                          contacts, source_rate, target_rate, source_leg, target_leg, source_ground, leg_ratio, correspondence)
+        report.update(clip=clip_prim.GetName(), frames=int(new_rotations.shape[0]), seconds_of_motion=new_rotations.shape[0] / target_rate,
+                      solve_seconds=round(seconds, 4))
+        results.append((clip_prim.GetName(), new_translations, new_rotations, contacts, report))
+
+    output = Path(output)
+    return _write_output(target_asset, output, target, results, options, correspondence)
+
+
+def _target_skeleton(asset: Asset):
+    from pxr import UsdSkel
+
+    for prim in asset.stage.Traverse():
+        if prim.IsA(UsdSkel.Skeleton):
+            return prim
+    raise BadDataError("target asset has no skeleton", where=asset.root_path)
+
+
+def _measure(source, target, source_positions, before, after, source_feet, target_feet, contacts, source_rate, target_rate,
+             source_leg, target_leg, source_ground, leg_ratio, correspondence) -> dict:
+    slip = {}
+    for side, chain in target_feet.items():
+        flags = contacts.get(side)
+        if flags is None:
+            continue
+        entry = {"target_before_mps": contact_slip(before[:, chain[2]], flags, target_rate),
+                 "target_after_mps": contact_slip(after[:, chain[2]], flags, target_rate),
+                 "contact_frames": int(flags.sum())}
+        if side in source_feet:
+            source_ankle = source_positions[:, source_feet[side][2]]
+            source_flags = detect_contacts(source_ankle, source_rate, source_leg, source_ground)
+            entry["source_mps"] = contact_slip(source_ankle, source_flags, source_rate)
+            entry["source_scaled_mps"] = entry["source_mps"] * leg_ratio
+        slip[side] = entry
+    rest_lengths = np.linalg.norm(target.rest_translations[target.parents >= 0], axis=-1)
+    children = np.flatnonzero(target.parents >= 0)
+    lengths = np.linalg.norm(after[:, children] - after[:, target.parents[children]], axis=-1)
+    bone_error = float(np.max(np.abs(lengths - rest_lengths))) if children.size else 0.0
+    pairs = correspondence.pairs
+    ends = [t for t in pairs if not any(target.parents[c] == t for c in pairs)]
+    source_root_positions = source_positions[:, [pairs[t] for t in ends]]
+    frame_count = min(after.shape[0], source_positions.shape[0])
+    target_relative = after[:frame_count, ends] - after[:frame_count, :1]
+    source_relative = leg_ratio * (source_root_positions[:frame_count] - source_positions[:frame_count, :1])
+    effector_error = float(np.mean(np.linalg.norm(target_relative - source_relative, axis=-1)) / target_leg) if ends else 0.0
+    return {
+        "leg_length_source_m": source_leg,
+        "leg_length_target_m": target_leg,
+        "leg_ratio": leg_ratio,
+        "ground_height_m": source_ground,
+        "foot_slip": slip,
+        "bone_length_error_m": bone_error,
+        "end_effector_error_per_leg_length": effector_error,
+        "unmapped_target_joints": list(correspondence.unmapped_target),
+        "unmapped_source_joints": list(correspondence.unmapped_source),
+        "ambiguous_target_joints": list(correspondence.ambiguous),
+    }
+
+
+def _write_output(target_asset: Asset, output: Path, target, results, options: RetargetOptions, correspondence) -> RetargetStepResult:
+    from pxr import Sdf, UsdGeom, UsdSkel
+
+    if output.exists() and not options.force:
+        raise UsageError("output exists (use --force to replace it)", where=output)
+    if output.resolve() == target_asset.folder.resolve():
+        raise UsageError("the output must be a new folder, not the target asset itself", where=output)
+    output.parent.mkdir(parents=True, exist_ok=True)
+    staging = make_folder(tempfile.mkdtemp(prefix=f".{output.name}.", dir=output.parent))
+    try:
+        copy = staging / "asset"
+        shutil.copytree(target_asset.folder, copy)
+        asset = Asset.open(copy / target_asset.root_path.name)
+        root_path = asset.default_prim.GetPath()
+        joint_paths = target.joint_paths()
+        clip_names = []
+        with asset.controller("motion") as controller:
+            stage = controller.stage
+            UsdGeom.Scope.Define(stage, root_path.AppendChild(MOTION_SCOPE))
+            for index, (name, translations, rotations, contacts, report) in enumerate(results):
+                clip_path = root_path.AppendChild(MOTION_SCOPE).AppendChild(f"{name}_retargeted")
+                animation = write_animation(stage, clip_path, joint_paths, translations, rotations)
+                for side, flags in contacts.items():
+                    attribute = animation.GetPrim().CreateAttribute(f"vrz:contact:{side}", Sdf.ValueTypeNames.Bool, custom=True)
+                    for frame, value in enumerate(flags):
+                        attribute.Set(bool(value), float(frame))
+                clip_names.append(clip_path.name)
+                if index == 0:
+                    skel_prim = stage.OverridePrim(_skeleton_path(asset))
+                    UsdSkel.BindingAPI.Apply(skel_prim)
+                    UsdSkel.BindingAPI(skel_prim).CreateAnimationSourceRel().SetTargets([clip_path])
+        longest = max(result[2].shape[0] for result in results)
+        asset.update_time_range(0, max(asset.stage.GetEndTimeCode(), longest - 1))
+        summary = {"clips": [result[4] for result in results]}
+        if options.report:
+            write_text(copy / "retarget-report.json", json.dumps(summary, indent=2, sort_keys=True) + "\n")
+        asset.close()
+        if output.exists():
+            shutil.rmtree(output)
+        os.replace(copy, output)
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)
+    return RetargetStepResult(output / target_asset.root_path.name, clip_names, summary)
+
+
+def _skeleton_path(asset: Asset):
+    from pxr import UsdSkel
+
+    for prim in asset.stage.Traverse():
+        if prim.IsA(UsdSkel.Skeleton):
+            return prim.GetPath()
+    raise BadDataError("target asset has no skeleton", where=asset.root_path)
