@@ -222,8 +222,9 @@ def retarget_command(source, target, mapping_file, clip, all_clips, ground_heigh
             for side, slip in sorted(entry["foot_slip"].items()):
                 click.echo(f"  {side} foot slip during contact: {slip['target_before_mps']:.4f} m/s before cleanup, "
                            f"{slip['target_after_mps']:.4f} after (source {slip.get('source_mps', float('nan')):.4f})")
-            click.echo(f"  bone length error {entry['bone_length_error_m']:.2e} m, end-effector error "
-                       f"{entry['end_effector_error_per_leg_length']:.3f} leg lengths")
+            bones = entry["bone_length_error_m"]
+            bones_text = "bone lengths kept (error < 1e-9 m)" if bones < 1e-9 else f"bone length error {bones:.2e} m"
+            click.echo(f"  {bones_text}, end-effector error {entry['end_effector_error_per_leg_length']:.3f} leg lengths")
     first = result.report["clips"][0] if result.report["clips"] else {}
     unmapped = first.get("unmapped_target_joints", [])
     ambiguous = first.get("ambiguous_target_joints", [])
