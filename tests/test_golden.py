@@ -73,7 +73,10 @@ def _collect_outputs(scratch: Path) -> dict[str, str]:
         elif path.suffix == ".bvh":
             outputs[str(relative)] = normalise(path.read_text(), scratch)
         elif path.suffix == ".jsonl":
-            outputs[str(relative)] = normalise(path.read_text(), scratch)
+            # Wall-clock fields are the only non-deterministic part of a manifest.
+            records = [json.loads(line) for line in path.read_text().splitlines()]
+            text = "".join(json.dumps({k: v for k, v in r.items() if k != "elapsed"}, sort_keys=True) + "\n" for r in records)
+            outputs[str(relative)] = normalise(text, scratch)
     return outputs
 
 
