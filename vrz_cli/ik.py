@@ -51,6 +51,7 @@ from .skeleton import Skeleton, forward_kinematics
 logger = logging.getLogger(__name__)
 
 __all__ = [
+    "JACOBIAN_METHODS",
     "Chain",
     "ChainPose",
     "IKResult",
@@ -1197,7 +1198,7 @@ def solve_jacobian(
     """
     if method not in JACOBIAN_METHODS:
         raise UsageError(f"method must be one of {JACOBIAN_METHODS!r}, got {method!r}")
-    damping = _check_number("damping", damping)
+    damping = _check_number("damping", damping, positive=True)
     orientation_weight = _check_number("orientation_weight", orientation_weight, positive=True)
     null_space_gain = _check_number("null_space_gain", null_space_gain)
     max_step = _check_number("max_step", max_step, positive=True)
@@ -1239,7 +1240,7 @@ def solve_jacobian(
             break
         active, angles, error = active[keep], angles[keep], error[keep]
         jacobian = _jacobian(chain, state, with_orientation, orientation_weight)[keep]
-        lam = None
+        damping_per_goal = None
         if method == "dls":
             if adaptive_damping:
                 # Levenberg–Marquardt: a step that raised the error is taken
@@ -1263,13 +1264,13 @@ def solve_jacobian(
                 factor = np.where(worse, np.minimum(damping_factor[active] * _DAMPING_UP, _MAX_DAMPING_FACTOR),
                                   np.maximum(damping_factor[active] * _DAMPING_DOWN, _MIN_DAMPING_FACTOR))
                 damping_factor[active] = factor
-                lam = damping * factor
+                damping_per_goal = damping * factor
             else:
-                lam = np.full(len(active), damping)
+                damping_per_goal = np.full(len(active), damping)
         null_step = None
         if target is not None:
             null_step = null_space_gain * (target[active] - angles)
-            if lam is not None and adaptive_damping:
+            if damping_per_goal is not None and adaptive_damping:
                 # The secondary motion is only first-order free; when steps
                 # keep failing it shrinks with the growing damping.
                 null_step *= np.minimum(1.0, 1.0 / damping_factor[active])[:, None]
@@ -1279,7 +1280,7 @@ def solve_jacobian(
             # gradient step overshoot and oscillate.
             size = np.sqrt(np.sum(error * error, axis=-1))
             error = error * np.minimum(1.0, _TRANSPOSE_ERROR_CLAMP / np.maximum(size, 1e-300))[:, None]
-        step = _jacobian_step(method, jacobian, error, lam, gain, null_step)
+        step = _jacobian_step(method, jacobian, error, damping_per_goal, gain, null_step)
         free = np.ones(angles.shape, dtype=bool)
         redo = np.arange(len(active))
         for _ in range(3):
@@ -1294,7 +1295,8 @@ def solve_jacobian(
             free[redo] &= ~blocked[hit]
             mask = free[redo]
             step[redo] = _jacobian_step(
-                method, jacobian[redo] * mask[:, None, :], error[redo], None if lam is None else lam[redo], gain,
+                method, jacobian[redo] * mask[:, None, :], error[redo],
+                None if damping_per_goal is None else damping_per_goal[redo], gain,
                 None if null_step is None else null_step[redo] * mask,
             )
         step = _limit_step(step * free, max_step)

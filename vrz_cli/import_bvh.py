@@ -26,14 +26,12 @@ from . import quat
 from .errors import BadDataError, UsageError
 from .humanoid import Naming, Site, apply_humanoid_api, resolve_naming, site_names_for_tips, write_sites
 from .skeleton import Skeleton
-from .stage import Asset, StageSettings, make_identifier
+from .stage import USDC_THRESHOLD, Asset, StageSettings, make_identifier
 from .units import detect_unit, meters_per_unit
 from .usdskel import MOTION_SCOPE, SKELETON_PRIM, read_skeleton, write_animation, write_skeleton
 
 logger = logging.getLogger(__name__)
 
-# Above this many samples (frames × joints) the motion layer defaults to crate.
-_USDC_THRESHOLD = 50_000
 
 
 @dataclass(frozen=True)
@@ -188,7 +186,7 @@ def _layer_format(options: ImportBvhOptions, motion: ConvertedMotion) -> str:
     if options.layer_format != "auto":
         raise UsageError(f"--format must be usda, usdc or auto, got {options.layer_format!r}")
     samples = motion.local_rotations.shape[0] * motion.local_rotations.shape[1]
-    return "usdc" if samples > _USDC_THRESHOLD else "usda"
+    return "usdc" if samples > USDC_THRESHOLD else "usda"
 
 
 def write_skeleton_layer(asset: Asset, motion: ConvertedMotion, naming: Naming) -> None:

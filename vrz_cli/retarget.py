@@ -230,11 +230,16 @@ class RetargetResult:
 
 def transfer(source: Skeleton, source_translations: np.ndarray, source_rotations: np.ndarray, target: Skeleton,
              correspondence: Correspondence, *, source_root: int, target_root: int, leg_ratio: float,
-             source_ground: float, target_ground: float) -> tuple[np.ndarray, np.ndarray]:
-    """Steps 1–3 of the module docstring: target local translations and rotations (F, Jt, ·)."""
+             source_ground: float, target_ground: float, source_pose=None) -> tuple[np.ndarray, np.ndarray]:
+    """Steps 1–3 of the module docstring: target local translations and rotations (F, Jt, ·).
+
+    ``source_pose`` is the source's ``forward_kinematics`` result when the caller has it already.
+    """
     pairs = correspondence.pairs
     frame_count = source_rotations.shape[0]
-    source_world, source_positions = forward_kinematics(source.parents, source_rotations, source_translations)
+    if source_pose is None:
+        source_pose = forward_kinematics(source.parents, source_rotations, source_translations)
+    source_world, source_positions = source_pose
     source_rest_world, _ = forward_kinematics(source.parents, source.rest_rotations[None], source.rest_translations[None])
     target_rest_world, target_rest_positions = forward_kinematics(target.parents, target.rest_rotations[None], target.rest_translations[None])
     alignments = alignment_rotations(source, target, pairs)
@@ -276,10 +281,14 @@ def transfer(source: Skeleton, source_translations: np.ndarray, source_rotations
 
 
 def cleanup_footskate(target: Skeleton, translations: np.ndarray, rotations: np.ndarray, feet: dict[str, tuple[int, int, int]],
-                      frames_per_second: float, leg: float, ground: float, *, pole=(0.0, 0.0, 1.0)) -> tuple[np.ndarray, dict[str, np.ndarray]]:
-    """Pin the ankles during detected contacts with two-bone IK; returns new rotations and the contacts."""
+                      frames_per_second: float, leg: float, ground: float, *, pole=(0.0, 0.0, 1.0),
+                      pose=None) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """Pin the ankles during detected contacts with two-bone IK; returns new rotations and the contacts.
+
+    ``pose`` is ``forward_kinematics`` of the input when the caller has it already.
+    """
     rotations = rotations.copy()
-    world_rotations, world_positions = forward_kinematics(target.parents, rotations, translations)
+    world_rotations, world_positions = pose if pose is not None else forward_kinematics(target.parents, rotations, translations)
     contacts: dict[str, np.ndarray] = {}
     blend = max(1, int(round(_BLEND_FRAMES_SECONDS * frames_per_second)))
     frame_count = rotations.shape[0]

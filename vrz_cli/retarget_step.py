@@ -42,7 +42,7 @@ from .retarget import (
     transfer,
 )
 from .skeleton import forward_kinematics
-from .stage import Asset
+from .stage import USDC_THRESHOLD, Asset
 from .usdskel import MOTION_SCOPE, read_animation, read_skeleton, write_animation
 
 logger = logging.getLogger(__name__)
@@ -179,18 +179,20 @@ def retarget(source_path, target_path, output, options: RetargetOptions = Retarg
             raise BadDataError("source clip has zero frames", where=str(clip_prim.GetPath()))
         if not (np.all(np.isfinite(translations)) and np.all(np.isfinite(rotations))):
             raise BadDataError("source clip contains NaN or infinite values", where=str(clip_prim.GetPath()))
-        _, source_positions = forward_kinematics(source.parents, rotations, translations)
+        source_pose = forward_kinematics(source.parents, rotations, translations)
+        source_positions = source_pose[1]
         source_ground = options.ground_height if options.ground_height is not None else _ground(source_positions, source_feet, source_rate)
         new_translations, new_rotations = transfer(
             source, translations, rotations, target, correspondence, source_root=source_root, target_root=target_root,
-            leg_ratio=leg_ratio, source_ground=source_ground, target_ground=target_ground,
+            leg_ratio=leg_ratio, source_ground=source_ground, target_ground=target_ground, source_pose=source_pose,
         )
         new_translations, new_rotations = resample(new_translations, new_rotations, source_rate, target_rate)
-        _, before_positions = forward_kinematics(target.parents, new_rotations, new_translations)
+        before_pose = forward_kinematics(target.parents, new_rotations, new_translations)
+        before_positions = before_pose[1]
         contacts: dict[str, np.ndarray] = {}
         if options.cleanup and target_feet:
             new_rotations, contacts = cleanup_footskate(target, new_translations, new_rotations, target_feet, target_rate,
-                                                        target_leg, target_ground)
+                                                        target_leg, target_ground, pose=before_pose)
         elif target_feet:
             contacts = {side: detect_contacts(before_positions[:, chain[2]], target_rate, target_leg, target_ground)
                         for side, chain in target_feet.items()}
@@ -272,6 +274,9 @@ def _write_output(target_asset: Asset, output: Path, target, results, options: R
         root_path = asset.default_prim.GetPath()
         joint_paths = target.joint_paths()
         clip_names = []
+        samples = sum(result[2].shape[0] * result[2].shape[1] for result in results)
+        if samples > USDC_THRESHOLD:
+            asset.set_layer_format("motion", "usdc")
         with asset.controller("motion") as controller:
             stage = controller.stage
             UsdGeom.Scope.Define(stage, root_path.AppendChild(MOTION_SCOPE))
@@ -280,8 +285,9 @@ def _write_output(target_asset: Asset, output: Path, target, results, options: R
                 animation = write_animation(stage, clip_path, joint_paths, translations, rotations)
                 for side, flags in contacts.items():
                     attribute = animation.GetPrim().CreateAttribute(f"vrz:contact:{side}", Sdf.ValueTypeNames.Bool, custom=True)
-                    for frame, value in enumerate(flags):
-                        attribute.Set(bool(value), float(frame))
+                    with Sdf.ChangeBlock():
+                        for frame, value in enumerate(flags):
+                            attribute.Set(bool(value), float(frame))
                 clip_names.append(clip_path.name)
                 if index == 0:
                     skel_prim = stage.OverridePrim(_skeleton_path(asset))

@@ -44,6 +44,9 @@ ENTITIES = ("skeleton", "motion", "integument", "musculature", "speech", "graph"
 # properties, so the order only matters for accidental overlaps.
 _SUBLAYER_ORDER = ("speech", "graph", "motion", "musculature", "integument", "skeleton")
 LAYER_FORMATS = ("usda", "usdc")
+# Above this many joint samples (frames × joints) motion is stored as crate:
+# text layers of that size are slow to write and read and several MB large.
+USDC_THRESHOLD = 50_000
 
 
 def make_identifier(text: str, prefix: str) -> str:
@@ -379,6 +382,36 @@ class Asset:
     @property
     def time_codes_per_second(self) -> float:
         return float(self.stage.GetTimeCodesPerSecond())
+
+    def set_layer_format(self, entity: str, layer_format: str) -> None:
+        """Store an entity layer as ``usda`` or ``usdc``: a new file, then the root's sublayer list.
+
+        The root layer is the asset's manifest, so this is the asset's own
+        edit, not a step's; the old file is removed after the root points at
+        the new one.
+        """
+        if layer_format not in LAYER_FORMATS:
+            raise UsageError(f"layer format must be one of {LAYER_FORMATS}, got {layer_format!r}")
+        old_path = self.layer_path(entity)
+        if old_path.suffix == f".{layer_format}":
+            return
+        from pxr import Sdf
+
+        new_path = old_path.with_suffix(f".{layer_format}")
+        converted = Sdf.Layer.CreateAnonymous(f".{layer_format}")
+        converted.TransferContent(self.layer(entity))
+        _atomic_export(converted, new_path)
+        root = self.stage.GetRootLayer()
+        old_entry = self._layer_files[entity]
+        new_entry = str(Path(old_entry).with_suffix(f".{layer_format}"))
+        if not new_entry.startswith((".", "/")):
+            new_entry = f"./{new_entry}"
+        sublayers = list(root.subLayerPaths)
+        sublayers[sublayers.index(old_entry)] = new_entry
+        root.subLayerPaths = sublayers
+        _atomic_export(root, self.root_path)
+        self._layer_files[entity] = new_entry
+        old_path.unlink(missing_ok=True)
 
     def update_time_range(self, start: float, end: float) -> None:
         """Author startTimeCode/endTimeCode on the root layer (the asset's own manifest)."""

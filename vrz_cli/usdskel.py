@@ -117,7 +117,7 @@ def write_animation(
     are joint-local, in stage units. Scales default to 1 and are authored as a
     default value, not per frame, when constant.
     """
-    from pxr import UsdSkel, Vt
+    from pxr import Sdf, UsdSkel, Vt
 
     animation = UsdSkel.Animation.Define(stage, path)
     animation.CreateJointsAttr(Vt.TokenArray(joint_paths))
@@ -126,15 +126,17 @@ def write_animation(
     scales_attr = animation.CreateScalesAttr()
     translations32 = np.ascontiguousarray(local_translations, dtype=np.float32)
     rotations32 = np.ascontiguousarray(quat.normalize(local_rotations), dtype=np.float32)
-    for frame in range(translations32.shape[0]):
-        translations_attr.Set(Vt.Vec3fArray.FromNumpy(translations32[frame]), float(frame))
-        rotations_attr.Set(Vt.QuatfArray.FromNumpy(rotations32[frame]), float(frame))
-    if local_scales is None or np.allclose(local_scales, 1.0):
-        scales_attr.Set(Vt.Vec3hArray.FromNumpy(np.ones((len(joint_paths), 3), dtype=np.float16)))
-    else:
-        scales16 = np.ascontiguousarray(local_scales, dtype=np.float16)
-        for frame in range(scales16.shape[0]):
-            scales_attr.Set(Vt.Vec3hArray.FromNumpy(scales16[frame]), float(frame))
+    # One change block: USD sends its notices once, not once per sample.
+    with Sdf.ChangeBlock():
+        for frame in range(translations32.shape[0]):
+            translations_attr.Set(Vt.Vec3fArray.FromNumpy(translations32[frame]), float(frame))
+            rotations_attr.Set(Vt.QuatfArray.FromNumpy(rotations32[frame]), float(frame))
+        if local_scales is None or np.allclose(local_scales, 1.0):
+            scales_attr.Set(Vt.Vec3hArray.FromNumpy(np.ones((len(joint_paths), 3), dtype=np.float16)))
+        else:
+            scales16 = np.ascontiguousarray(local_scales, dtype=np.float16)
+            for frame in range(scales16.shape[0]):
+                scales_attr.Set(Vt.Vec3hArray.FromNumpy(scales16[frame]), float(frame))
     return animation
 
 
