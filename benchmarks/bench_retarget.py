@@ -8,7 +8,9 @@ Targets by default: the H-Anim LOA-1 and LOA-2 reference skeletons and the CMU
 3dsMax-release skeleton; ``--targets`` adds assets (e.g. imported characters).
 Reports the retarget time (core: transfer + cleanup) and the whole step
 (reading both assets, solving, writing the output asset), and the ratio to
-real time (motion seconds / wall seconds; the goal is ≥ 100×).
+real time (motion seconds / wall seconds; the goal is ≥ 100×). The slip
+figures come from one more run with the report, which costs an extra
+forward-kinematics pass and is not timed.
 """
 
 from __future__ import annotations
@@ -53,11 +55,13 @@ def main() -> None:
                 out = scratch / "out"
                 shutil.rmtree(out, ignore_errors=True)
                 started = time.perf_counter()
-                result = retarget(source, target, out, RetargetOptions(report=True))
+                result = retarget(source, target, out, RetargetOptions())
                 best_step = min(best_step, time.perf_counter() - started)
                 report = result.report["clips"][0]
                 best_core = min(best_core, report["solve_seconds"])
-            slip = report["foot_slip"]
+            shutil.rmtree(scratch / "out", ignore_errors=True)
+            measured = retarget(source, target, scratch / "out", RetargetOptions(report=True)).report["clips"][0]
+            slip = measured["foot_slip"]
             slips = "/".join(f"{slip[side]['target_after_mps']:.4f}" for side in ("left", "right") if side in slip)
             target_asset = Asset.open(target)
             joint_count = len(find_skeleton_prim(target_asset).GetAttribute("joints").Get())

@@ -196,12 +196,18 @@ def retarget(source_path, target_path, output, options: RetargetOptions = Retarg
         elif target_feet:
             contacts = {side: detect_contacts(before_positions[:, chain[2]], target_rate, target_leg, target_ground)
                         for side, chain in target_feet.items()}
-        _, after_positions = forward_kinematics(target.parents, new_rotations, new_translations)
         seconds = time.perf_counter() - started
-        report = _measure(source, target, source_positions, before_positions, after_positions, source_feet, target_feet,
-                          contacts, source_rate, target_rate, source_leg, target_leg, source_ground, leg_ratio, correspondence)
+        report = {}
+        if options.report:
+            # The measurements need the final pose once more; without --report that pass is skipped.
+            _, after_positions = forward_kinematics(target.parents, new_rotations, new_translations)
+            report = _measure(source, target, source_positions, before_positions, after_positions, source_feet, target_feet,
+                              contacts, source_rate, target_rate, source_leg, target_leg, source_ground, leg_ratio,
+                              correspondence)
         report.update(clip=clip_prim.GetName(), frames=int(new_rotations.shape[0]), seconds_of_motion=new_rotations.shape[0] / target_rate,
-                      solve_seconds=round(seconds, 4))
+                      solve_seconds=round(seconds, 4), leg_ratio=leg_ratio,
+                      unmapped_target_joints=list(correspondence.unmapped_target),
+                      ambiguous_target_joints=list(correspondence.ambiguous))
         results.append((clip_prim.GetName(), new_translations, new_rotations, contacts, report))
 
     output = Path(output)
