@@ -25,10 +25,8 @@ Usage::
 from __future__ import annotations
 
 import argparse
-import importlib.metadata
 import json
 import os
-import platform
 import statistics
 import subprocess
 import sys
@@ -38,36 +36,10 @@ import tracemalloc
 import warnings
 from pathlib import Path
 from typing import Callable
+from machine import machine_details  # noqa: E402  (benchmarks/machine.py)
 
 # The shared data sits beside the repository, as in tests/conftest.py.
 DEFAULT_FILE = Path(__file__).resolve().parents[2] / "shared" / "data" / "bvh" / "01_01.bvh"
-
-
-def machine_details() -> dict:
-    import numpy
-
-    cpu_model = platform.processor() or "unknown"
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu_model = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    versions = {}
-    for package in ("vrz", "numpy", "bvh", "bvhio", "bvhtoolbox"):
-        try:
-            versions[package] = importlib.metadata.version(package)
-        except importlib.metadata.PackageNotFoundError:
-            versions[package] = None
-    return {
-        "cpu_model": cpu_model,
-        "logical_cpus": os.cpu_count(),
-        "platform": platform.platform(),
-        "python": platform.python_version(),
-        "numpy": numpy.__version__,
-        "packages": versions,
-    }
 
 
 def best_of(function: Callable[[], object], repeat: int, budget_seconds: float) -> dict:
@@ -255,7 +227,7 @@ def main(argv: list[str] | None = None) -> int:
     if not arguments.file.is_file():
         parser.error(f"BVH file not found: {arguments.file}")
 
-    report: dict = {"machine": machine_details(), "file": os.fspath(arguments.file),
+    report: dict = {"machine": machine_details("bvh", "bvhio", "bvhtoolbox"), "file": os.fspath(arguments.file),
                     "file_bytes": arguments.file.stat().st_size, "repeat": arguments.repeat}
     cases = vrz_cases(arguments.file)
     missing: list[str] = []

@@ -21,8 +21,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
-import platform
 import sys
 import time
 from pathlib import Path
@@ -30,6 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from vrz_cli import ik, quat
+from machine import machine_details  # noqa: E402  (benchmarks/machine.py)
 
 TOLERANCE = 1e-4
 SEED = 20240601
@@ -61,29 +60,6 @@ def sample_goals(chain: ik.Chain, count: int, seed: int) -> ik.ChainPose:
     generator = np.random.default_rng(seed)
     angles = generator.uniform(chain.lower_limits, chain.upper_limits, (count, chain.dof_count))
     return ik.forward(chain, angles)
-
-
-def machine_details() -> dict:
-    model = platform.processor() or "unknown"
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                model = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    try:
-        usable = len(os.sched_getaffinity(0))
-    except AttributeError:
-        usable = os.cpu_count()
-    return {
-        "cpu": model,
-        "logical_cpus": os.cpu_count(),
-        "usable_cpus": usable,
-        "platform": platform.platform(),
-        "python": sys.version.split()[0],
-        "numpy": np.__version__,
-    }
 
 
 def iterative_solver(method: str, restarts: int):

@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import platform
 import resource
 import shutil
 import sys
@@ -28,6 +27,7 @@ import tempfile
 import time
 import tracemalloc
 from pathlib import Path
+from machine import machine_details  # noqa: E402  (benchmarks/machine.py)
 
 REPO = Path(__file__).resolve().parent.parent
 DATA = REPO.parent / "shared" / "data" / "bvh"
@@ -35,21 +35,7 @@ sys.path.insert(0, str(REPO / "benchmarks"))
 
 
 def machine() -> dict:
-    import numpy
-
-    cpu = "unknown"
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    import os
-
-    return {"cpu": cpu, "cores": os.cpu_count(), "python": platform.python_version(), "numpy": numpy.__version__,
-            "platform": platform.platform()}
-
+    return machine_details()
 
 def best_of(function, repeat: int) -> float:
     times = []

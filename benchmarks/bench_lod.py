@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import platform
 import sys
 import time
 from pathlib import Path
@@ -37,20 +36,13 @@ sys.path.insert(0, str(REPO))
 
 from vrz_cli import lod, meshopt, skinning  # noqa: E402
 from vrz_cli.gltf import accessor_array, read_gltf  # noqa: E402
+from machine import machine_details  # noqa: E402  (benchmarks/machine.py)
 
 RATIOS = (0.5, 0.25, 0.1)
 
 
 def machine() -> dict:
-    import fast_simplification
-
-    return {
-        "python": platform.python_version(),
-        "numpy": np.__version__,
-        "fast_simplification": getattr(fast_simplification, "__version__", "unknown"),
-        "processor": platform.processor() or platform.machine(),
-    }
-
+    return machine_details("fast-simplification")
 
 def best_of(repeat: int, work) -> tuple[float, object]:
     times, result = [], None

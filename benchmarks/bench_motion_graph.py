@@ -37,8 +37,6 @@ import argparse
 import importlib.util
 import json
 import math
-import os
-import platform
 import resource
 import sys
 import time
@@ -53,24 +51,14 @@ sys.path.insert(0, str(REPO))
 
 from vrz_cli import motion_graph as mg  # noqa: E402
 from vrz_cli import motion_graph_search as search  # noqa: E402
+from machine import machine_details  # noqa: E402  (benchmarks/machine.py)
 
 STYLES = {"16_23": "walk", "16_27": "walk", "16_34": "walk", "16_41": "run", "16_43": "run", "16_50": "run", "16_57": "run"}
 SPEEDS = (1.0, 0.92, 1.08, 0.96, 1.04)
 
 
 def machine() -> dict:
-    cpu = "unknown"
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    load = os.getloadavg() if hasattr(os, "getloadavg") else None
-    return {"cpu": cpu, "cores": os.cpu_count(), "python": platform.python_version(), "numpy": np.__version__,
-            "load_average_at_start": load}
-
+    return machine_details()
 
 # ---------------------------------------------------------------------------
 # Libraries
