@@ -300,6 +300,60 @@ def hanim_joints_command(loa) -> None:
         click.echo(f"{joint.name} : {joint.segment} : {joint.parent or '-'}")
 
 
+# -- speech-sync -----------------------------------------------------------------
+@cli.command("speech-sync")
+@click.argument("asset", type=click.Path(exists=True, path_type=Path))
+@click.option("--text", help="What the character says.")
+@click.option("--text-file", type=click.Path(exists=True, dir_okay=False, path_type=Path), help="UTF-8 file with the text.")
+@click.option("--engine", type=click.Choice(["espeak", "festival", "festival-batch"]), default="espeak", show_default=True,
+              help="eSpeak NG in process, Festival's warm server, or a cold Festival per sentence.")
+@click.option("--voice", help="Engine voice (default: US English).")
+@click.option("--emotion", help="Blend an emotion in: happy, sad, angry, surprised or relaxed.")
+@click.option("--audio", type=click.Path(dir_okay=False, path_type=Path), help="Align this WAV recording of the text instead of synthesising.")
+@click.option("--add-face", is_flag=True, help="Generate a parametric head with viseme blend shapes on the head joint.")
+@click.option("--fps", type=float, help="Weight samples per second (default: the asset's frame rate).")
+@click.option("--lead-ms", type=float, default=20.0, show_default=True, help="Visual lead over the audio, 0-40 ms.")
+@click.option("--audio-latency", type=float, default=0.0, show_default=True, help="Audio device/network latency, seconds.")
+@click.option("--video-latency", type=float, default=0.0, show_default=True, help="Video device/network latency, seconds.")
+@click.option("--listener-distance", type=float, default=0.0, show_default=True, help="Listener distance, metres (343 m/s).")
+@click.option("-o", "--output", required=True, type=click.Path(path_type=Path), help="Output asset folder (the asset itself: in place).")
+@click.option("--force", is_flag=True, help="Replace an existing output folder.")
+def speech_sync_command(asset, text, text_file, engine, voice, emotion, audio, add_face, fps, lead_ms, audio_latency,
+                        video_latency, listener_distance, output, force) -> None:
+    """Make an asset speak: audio, phones and lip-sync blend-shape weights in its speech layer."""
+    from .coarticulation import CoarticulationOptions
+    from .errors import UsageError
+    from .speech_sync import SpeechSyncOptions, read_text_file, speech_sync
+
+    if (text is None) == (text_file is None):
+        raise UsageError("give --text or --text-file (one of them)")
+    if not 0.0 <= lead_ms <= 40.0:
+        raise UsageError(f"--lead-ms must be between 0 and 40, got {lead_ms!r}")
+    options = SpeechSyncOptions(
+        text=text if text is not None else read_text_file(text_file),
+        engine=engine,
+        voice=voice,
+        audio=audio,
+        emotion=emotion,
+        add_face=add_face,
+        frames_per_second=fps,
+        coarticulation=CoarticulationOptions(
+            visual_lead_seconds=lead_ms / 1000.0,
+            audio_latency_seconds=audio_latency,
+            video_latency_seconds=video_latency,
+            listener_distance_m=listener_distance,
+        ),
+        force=force,
+    )
+    result = speech_sync(asset, output, options)
+    click.echo(f"{result.asset_path}: {result.words} words, {result.phones} phones, {result.duration_seconds:.2f} s of audio"
+               f" ({' '.join(filter(None, (result.engine, result.voice)))}); {result.frames} frames at {result.frames_per_second:g} fps on"
+               f" {result.animation_path}; {len(result.blend_shapes)} blend shapes"
+               + ("; added a face" if result.face_added else ""))
+    click.echo(f"{result.audio_path}: time codes {result.start_time_code:g}-{result.end_time_code:g},"
+               f" visual offset {result.total_offset_seconds * 1000:.1f} ms")
+
+
 # -- demo ------------------------------------------------------------------------
 @cli.command("demo")
 @click.option("-o", "--output", "output_dir", type=click.Path(path_type=Path), default=Path("out/demo"), show_default=True)

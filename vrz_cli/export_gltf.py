@@ -1,12 +1,25 @@
 """The ``export-gltf`` step: an asset as one binary glTF 2.0 file.
 
-* The Skeleton becomes a node hierarchy (rest TRS per joint) and a skin whose
-  inverse bind matrices are the inverses of UsdSkel's ``bindTransforms``.
+* The Skeleton becomes a node hierarchy (rest TRS per joint, from
+  ``restTransforms``) and a skin whose inverse bind matrices are the inverses
+  of UsdSkel's ``bindTransforms``.
 * The integument's skinned meshes become glTF meshes with JOINTS_n/WEIGHTS_n;
   a skeleton-only asset gets the generated mannequin (``skin`` picks its mode).
+  A mesh with several materials becomes one primitive per material, all
+  sharing the vertex accessors. Blend shapes become morph targets (POSITION
+  and NORMAL deltas, ``extras.targetNames`` with the source names, default
+  ``weights``). UsdPreviewSurface materials become metallic-roughness
+  materials with their textures embedded (PNG and JPEG as they are in the
+  asset), ``KHR_texture_transform`` and ``KHR_materials_unlit`` where the
+  asset recorded them. USD's ``st`` (origin bottom left) becomes glTF UVs
+  ``(s, 1 - t)``.
 * Each SkelAnimation becomes a glTF animation with LINEAR translation and
-  rotation channels per joint (and scale where it is not 1); input times are
+  rotation channels per joint (and scale where it is not 1) plus a
+  ``weights`` channel per mesh whose blend shapes it drives; input times are
   seconds from the clip's first sample.
+* An integument with a ``lod`` variant set is written once per variant: the
+  selected one to ``output`` and the others beside it as
+  ``<stem>_<variant>.glb``.
 * glTF is metres and Y up: a stage in other units is scaled, a Z-up stage is
   put under a node rotating Z up to Y up.
 
@@ -18,6 +31,7 @@ from __future__ import annotations
 
 import logging
 import os
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -40,11 +54,23 @@ class ExportGltfOptions:
     """``clip``: only this clip (default: all). ``skin``: "asset" uses the
     integument's meshes (the mannequin if there are none), a mode name
     regenerates the mannequin in that mode, "none" writes the skeleton only.
-    ``validate``: run the Khronos glTF-Validator on the result."""
+    ``validate``: run the Khronos glTF-Validator on the result. ``lods``:
+    also write every other variant of the ``lod`` variant set as its own GLB."""
 
     clip: str | None = None
     skin: str = "asset"
     validate: bool = True
+    lods: bool = True
+
+
+@dataclass(frozen=True)
+class LodFile:
+    """A GLB written for one LOD variant."""
+
+    path: Path
+    variant: str
+    vertices: int
+    triangles: int
 
 
 @dataclass(frozen=True)
@@ -55,6 +81,32 @@ class ExportGltfResult:
     animations: int
     validator_errors: int | None = None
     validator_warnings: int | None = None
+    triangles: int = 0
+    meshes: int = 0
+    morph_targets: int = 0
+    materials: int = 0
+    textures: int = 0
+    lod_files: tuple[LodFile, ...] = ()
+
+
+class _CharacterBuilder(GltfBuilder):
+    """The GLB builder plus what characters need: images of any stored format and full material objects."""
+
+    def add_image(self, image_bytes: bytes, mime_type: str, name: str | None = None) -> int:
+        if mime_type == "image/png":
+            return self.add_image_png(image_bytes, name=name)
+        if mime_type != "image/jpeg" or not bytes(image_bytes).startswith(b"\xff\xd8\xff"):
+            raise BadDataError(f"image {name!r} must be PNG or JPEG data to embed, got {mime_type!r}")
+        image: dict = {"bufferView": self.add_buffer_view(bytes(image_bytes)), "mimeType": mime_type}
+        if name is not None:
+            image["name"] = name
+        return self._append("images", image)
+
+    def add_material_object(self, material: dict, extensions_used: set[str]) -> int:
+        """A material given as its glTF JSON object; ``extensions_used`` are declared."""
+        for extension in sorted(extensions_used):
+            self.use_extension(extension)
+        return self._append("materials", material)
 
 
 def _skin_meshes(asset: Asset, skel_prim, skeleton, skin: str) -> list:
@@ -87,17 +139,19 @@ def _skin_meshes(asset: Asset, skel_prim, skeleton, skin: str) -> list:
                         mannequin.joint_indices, mannequin.joint_weights, mannequin.uvs, (0.72, 0.72, 0.76))]
 
 
-def _add_mesh(builder: GltfBuilder, mesh, material: int) -> int:
+def _add_mesh(builder: GltfBuilder, mesh, material: int | list[int]) -> int:
+    """Accessors and a glTF mesh for ``mesh``; ``material`` is one index or one per material slot."""
     attributes = {
         "POSITION": builder.add_accessor(mesh.points.astype(np.float32), target=ARRAY_BUFFER),
     }
     if mesh.normals is not None:
         normals = mesh.normals / np.maximum(np.linalg.norm(mesh.normals, axis=1, keepdims=True), 1e-12)
         attributes["NORMAL"] = builder.add_accessor(normals.astype(np.float32), target=ARRAY_BUFFER)
-    if mesh.uvs is not None:
+    uv_sets = ([mesh.uvs] if mesh.uvs is not None else []) + list(getattr(mesh, "extra_uvs", ()) if mesh.uvs is not None else ())
+    for set_index, uv_values in enumerate(uv_sets):
         # USD's st has its origin bottom left, glTF's texture coordinates top left.
-        uvs = np.column_stack((mesh.uvs[:, 0], 1.0 - mesh.uvs[:, 1]))
-        attributes["TEXCOORD_0"] = builder.add_accessor(uvs.astype(np.float32), target=ARRAY_BUFFER)
+        uvs = np.column_stack((uv_values[:, 0], 1.0 - uv_values[:, 1]))
+        attributes[f"TEXCOORD_{set_index}"] = builder.add_accessor(uvs.astype(np.float32), target=ARRAY_BUFFER)
     influences = mesh.joint_indices.shape[1]
     padded = -(-influences // 4) * 4
     indices = np.zeros((len(mesh.points), padded), dtype=np.int64)
@@ -114,14 +168,56 @@ def _add_mesh(builder: GltfBuilder, mesh, material: int) -> int:
         columns = slice(4 * set_index, 4 * set_index + 4)
         attributes[f"JOINTS_{set_index}"] = builder.add_accessor(indices[:, columns].astype(joint_dtype), target=ARRAY_BUFFER)
         attributes[f"WEIGHTS_{set_index}"] = builder.add_accessor(weights[:, columns].astype(np.float32), target=ARRAY_BUFFER)
+    targets = _morph_targets(builder, mesh)
     index_dtype = np.uint16 if len(mesh.points) < 65535 else np.uint32
-    primitive = {
-        "attributes": attributes,
-        "indices": builder.add_accessor(mesh.triangles.reshape(-1).astype(index_dtype), target=ELEMENT_ARRAY_BUFFER),
-        "material": material,
-        "mode": 4,
-    }
-    return builder.add_mesh([primitive], name=mesh.name)
+    slot_materials = [material] if isinstance(material, int) else list(material)
+    face_slots = getattr(mesh, "face_materials", None)
+    if face_slots is None or len(slot_materials) == 1:
+        face_slots = np.zeros(len(mesh.triangles), dtype=np.int64)
+    primitives = []
+    for slot, material_index in enumerate(slot_materials):
+        triangles = mesh.triangles[np.asarray(face_slots) == slot]
+        if not len(triangles):
+            continue
+        primitive = {
+            "attributes": attributes,
+            "indices": builder.add_accessor(triangles.reshape(-1).astype(index_dtype), target=ELEMENT_ARRAY_BUFFER),
+            "material": material_index,
+            "mode": 4,
+        }
+        if targets:
+            primitive["targets"] = targets
+        primitives.append(primitive)
+    extras = None
+    default_weights = None
+    if targets:
+        extras = {"targetNames": list(mesh.blend_shape_source_names or mesh.blend_shape_names)}
+        if mesh.default_blend_shape_weights is not None:
+            default_weights = np.asarray(mesh.default_blend_shape_weights, dtype=np.float64)
+        else:
+            default_weights = np.zeros(mesh.blend_shape_count)
+    return builder.add_mesh(primitives, name=mesh.name, weights=default_weights, extras=extras)
+
+
+def _morph_targets(builder: GltfBuilder, mesh) -> list[dict]:
+    """POSITION (and NORMAL) delta accessors per blend shape; sparse when most points stay put."""
+    if not getattr(mesh, "blend_shape_count", 0):
+        return []
+    targets = []
+    for shape_index in range(mesh.blend_shape_count):
+        target = {}
+        arrays = [("POSITION", mesh.blend_shape_offsets[shape_index])]
+        if mesh.blend_shape_normal_offsets is not None and mesh.normals is not None:
+            arrays.append(("NORMAL", mesh.blend_shape_normal_offsets[shape_index]))
+        for semantic, values in arrays:
+            values = np.asarray(values, dtype=np.float32)
+            moving = np.count_nonzero(np.any(values != 0.0, axis=1))
+            if moving * 3 < len(values):
+                target[semantic] = builder.add_sparse_accessor(values, min_max=True if semantic == "POSITION" else None)
+            else:
+                target[semantic] = builder.add_accessor(values, target=ARRAY_BUFFER)
+        targets.append(target)
+    return targets
 
 
 def _rgba(color) -> list[float]:
@@ -129,29 +225,168 @@ def _rgba(color) -> list[float]:
     return [float(c) for c in color] + [1.0]
 
 
+_WRAP_CODES = {"repeat": 10497, "mirror": 33648, "clamp": 33071}
+
+
+class _MaterialWriter:
+    """glTF materials, textures, images and samplers from MaterialData, each written once."""
+
+    def __init__(self, builder: _CharacterBuilder) -> None:
+        self.builder = builder
+        self.materials: dict[str, int] = {}
+        self.images: dict[str, int] = {}
+        self.samplers: dict[tuple[str, str], int] = {}
+        self.textures: dict[tuple[int, int], int] = {}
+
+    def texture_info(self, texture, extensions_used: set[str]) -> dict:
+        from .textures import sniff_mime_type
+
+        path = texture.resolved_path
+        if path is None or not Path(path).is_file():
+            raise BadDataError(f"texture file {texture.file!r} is missing", where=str(path or texture.file))
+        key = str(Path(path).resolve())
+        if key not in self.images:
+            data = Path(path).read_bytes()
+            self.images[key] = self.builder.add_image(data, sniff_mime_type(data) or "", name=Path(path).stem)
+        wraps = (texture.wrap_s, texture.wrap_t)
+        if wraps not in self.samplers:
+            self.samplers[wraps] = self.builder.add_texture_sampler(wrap_s=_WRAP_CODES.get(wraps[0], 10497),
+                                                                    wrap_t=_WRAP_CODES.get(wraps[1], 10497))
+        texture_key = (self.images[key], self.samplers[wraps])
+        if texture_key not in self.textures:
+            self.textures[texture_key] = self.builder.add_texture(texture_key[0], sampler=texture_key[1])
+        info: dict = {"index": self.textures[texture_key]}
+        if texture.texcoord:
+            info["texCoord"] = int(texture.texcoord)
+        if texture.has_transform:
+            transform: dict = {}
+            if texture.offset is not None:
+                transform["offset"] = [float(v) for v in texture.offset]
+            if texture.rotation:
+                transform["rotation"] = float(texture.rotation)
+            if texture.scale is not None:
+                transform["scale"] = [float(v) for v in texture.scale]
+            info["extensions"] = {"KHR_texture_transform": transform}
+            extensions_used.add("KHR_texture_transform")
+        return info
+
+    def material(self, data) -> int:
+        if data.name in self.materials:
+            return self.materials[data.name]
+        extensions_used: set[str] = set()
+        pbr: dict = {
+            "baseColorFactor": [float(v) for v in data.base_color_factor],
+            "metallicFactor": float(data.metallic_factor),
+            "roughnessFactor": float(data.roughness_factor),
+        }
+        if data.base_color_texture is not None:
+            pbr["baseColorTexture"] = self.texture_info(data.base_color_texture, extensions_used)
+        if data.metallic_roughness_texture is not None:
+            pbr["metallicRoughnessTexture"] = self.texture_info(data.metallic_roughness_texture, extensions_used)
+        material: dict = {"name": data.name, "pbrMetallicRoughness": pbr}
+        if data.normal_texture is not None:
+            material["normalTexture"] = self.texture_info(data.normal_texture, extensions_used)
+            if data.normal_scale != 1.0:
+                material["normalTexture"]["scale"] = float(data.normal_scale)
+        if data.occlusion_texture is not None:
+            material["occlusionTexture"] = self.texture_info(data.occlusion_texture, extensions_used)
+            if data.occlusion_strength != 1.0:
+                material["occlusionTexture"]["strength"] = float(data.occlusion_strength)
+        if data.emissive_texture is not None:
+            material["emissiveTexture"] = self.texture_info(data.emissive_texture, extensions_used)
+        if any(data.emissive_factor):
+            material["emissiveFactor"] = [float(v) for v in data.emissive_factor]
+        if data.alpha_mode != "OPAQUE":
+            material["alphaMode"] = data.alpha_mode
+            if data.alpha_mode == "MASK":
+                material["alphaCutoff"] = float(data.alpha_cutoff)
+        if data.double_sided:
+            material["doubleSided"] = True
+        if data.unlit:
+            material["extensions"] = {"KHR_materials_unlit": {}}
+            extensions_used.add("KHR_materials_unlit")
+        self.materials[data.name] = self.builder.add_material_object(material, extensions_used)
+        return self.materials[data.name]
+
+
+def _rest_scales(skel_prim, joint_count: int) -> np.ndarray:
+    """Joint-local rest scales from ``restTransforms`` (ones when not authored)."""
+    from pxr import UsdSkel
+
+    from .usdskel import decompose_matrices
+
+    rest = UsdSkel.Skeleton(skel_prim).GetRestTransformsAttr().Get()
+    if rest is None or len(rest) != joint_count:
+        return np.ones((joint_count, 3))
+    _, _, scales = decompose_matrices(_column_matrices(rest))
+    return scales
+
+
 def export_gltf(asset_path: str | os.PathLike, output: str | os.PathLike, options: ExportGltfOptions = ExportGltfOptions()) -> ExportGltfResult:
-    from pxr import UsdGeom, UsdSkel
+    """Write the asset as a GLB at ``output`` (plus one GLB per other LOD variant when ``options.lods``)."""
+    from pxr import Usd
+
+    from .integument import LOD_VARIANT_SET
 
     output = Path(output)
     asset = Asset.open(asset_path)
+    variant_sets = _lod_variant_sets(asset.stage)
+    result = _export_one(asset, output, options)
+    if not options.lods or not variant_sets or options.skin != "asset":
+        return result
+    lod_files = []
+    stage = asset.stage
+    for prim in variant_sets:
+        variant_set = prim.GetVariantSet(LOD_VARIANT_SET)
+        selected = variant_set.GetVariantSelection()
+        for variant in variant_set.GetVariantNames():
+            if variant == selected:
+                continue
+            # Selections go to the session layer, so no asset file changes.
+            with Usd.EditContext(stage, stage.GetSessionLayer()):
+                variant_set.SetVariantSelection(variant)
+            try:
+                lod_path = output.with_name(f"{output.stem}_{variant}{output.suffix}")
+                lod_result = _export_one(asset, lod_path, options)
+                lod_files.append(LodFile(lod_path, variant, lod_result.vertices, lod_result.triangles))
+            finally:
+                with Usd.EditContext(stage, stage.GetSessionLayer()):
+                    variant_set.SetVariantSelection(selected)
+        # One variant set drives the LOD files; more than one would multiply them.
+        break
+    return replace(result, lod_files=tuple(lod_files))
+
+
+def _lod_variant_sets(stage) -> list:
+    from .integument import LOD_VARIANT_SET
+
+    return [prim for prim in stage.Traverse() if prim.GetVariantSets().HasVariantSet(LOD_VARIANT_SET)]
+
+
+def _export_one(asset: Asset, output: Path, options: ExportGltfOptions) -> ExportGltfResult:
+    from pxr import UsdGeom, UsdSkel
+
     skel_prim = find_skeleton_prim(asset)
     skeleton = read_skeleton(skel_prim)
     bind_attribute = UsdSkel.Skeleton(skel_prim).GetBindTransformsAttr().Get()
     if bind_attribute is None or len(bind_attribute) != skeleton.joint_count:
         raise BadDataError("skeleton has no bindTransforms for every joint", where=str(skel_prim.GetPath()))
     bind_world = _column_matrices(bind_attribute)
+    rest_scales = _rest_scales(skel_prim, skeleton.joint_count)
     meters_per_unit = UsdGeom.GetStageMetersPerUnit(asset.stage)
     up_axis = str(UsdGeom.GetStageUpAxis(asset.stage))
 
-    builder = GltfBuilder()
+    builder = _CharacterBuilder()
     joint_nodes: list[int] = []
     hanim_names = list(skel_prim.GetAttribute("hanim:joints").Get() or []) if skel_prim.GetAttribute("hanim:joints") else []
     for index, name in enumerate(skeleton.joint_names):
         extras = {"hanim": hanim_names[index]} if index < len(hanim_names) and hanim_names[index] else None
+        scale = rest_scales[index]
         joint_nodes.append(builder.add_node(
             name=name,
             translation=(skeleton.rest_translations[index] * meters_per_unit).tolist(),
             rotation=quat.normalize(skeleton.rest_rotations[index]).tolist(),
+            scale=None if np.allclose(scale, 1.0, rtol=0.0, atol=1e-7) else scale.tolist(),
             extras=extras,
         ))
     for index, parent in enumerate(skeleton.parents):
@@ -163,6 +398,11 @@ def export_gltf(asset_path: str | os.PathLike, output: str | os.PathLike, option
         armature = builder.add_node(name="ZUpToYUp", rotation=quat.from_axis_angle(np.array([1.0, 0.0, 0.0]), -np.pi / 2).tolist())
         builder.add_children(armature, skeleton_roots)
         scene_nodes = [armature]
+    elif len(skeleton_roots) > 1:
+        # glTF skins need one common root; a forest of joints gets a plain node above it.
+        common_root = builder.add_node(name="SkeletonRoot")
+        builder.add_children(common_root, skeleton_roots)
+        scene_nodes = [common_root]
     else:
         scene_nodes = list(skeleton_roots)
 
@@ -173,19 +413,31 @@ def export_gltf(asset_path: str | os.PathLike, output: str | os.PathLike, option
                             name=skel_prim.GetName())
 
     meshes = _skin_meshes(asset, skel_prim, skeleton, options.skin)
-    vertex_count = 0
+    materials = _MaterialWriter(builder)
+    vertex_count = triangle_count = morph_count = 0
+    mesh_nodes: list[tuple[int, object]] = []
     for mesh in meshes:
-        material = builder.add_material(
-            f"{mesh.name}Material",
-            base_color_factor=_rgba(mesh.display_color or (0.8, 0.8, 0.8)),
-            metallic_factor=0.0,
-            roughness_factor=0.8,
-        )
-        mesh_index = _add_mesh(builder, replace(mesh, points=mesh.points * meters_per_unit), material)
-        scene_nodes.append(builder.add_node(name=mesh.name, mesh=mesh_index, skin=skin))
+        if getattr(mesh, "materials", ()):
+            material = [materials.material(data) for data in mesh.materials]
+        else:
+            material = builder.add_material(
+                f"{mesh.name}Material",
+                base_color_factor=_rgba(mesh.display_color or (0.8, 0.8, 0.8)),
+                metallic_factor=0.0,
+                roughness_factor=0.8,
+            )
+        scaled = replace(mesh, points=mesh.points * meters_per_unit)
+        if getattr(mesh, "blend_shape_count", 0):
+            scaled = replace(scaled, blend_shape_offsets=mesh.blend_shape_offsets * meters_per_unit)
+        mesh_index = _add_mesh(builder, scaled, material)
+        node = builder.add_node(name=mesh.name, mesh=mesh_index, skin=skin)
+        scene_nodes.append(node)
+        mesh_nodes.append((node, mesh))
         vertex_count += len(mesh.points)
+        triangle_count += len(mesh.triangles)
+        morph_count += getattr(mesh, "blend_shape_count", 0)
 
-    animation_count = _add_animations(builder, asset, skeleton, joint_nodes, meters_per_unit, options.clip)
+    animation_count = _add_animations(builder, asset, skeleton, joint_nodes, meters_per_unit, options.clip, mesh_nodes)
     builder.add_scene(scene_nodes, name=asset.default_prim.GetName())
     output.parent.mkdir(parents=True, exist_ok=True)
     builder.write_glb(output)
@@ -199,10 +451,32 @@ def export_gltf(asset_path: str | os.PathLike, output: str | os.PathLike, option
             first = next((m for m in report.messages if m.severity == "error"), None)
             output.unlink(missing_ok=True)
             raise ValidationError(f"glTF-Validator found {report.errors} errors; first: {first}", where=output)
-    return ExportGltfResult(output, skeleton.joint_count, vertex_count, animation_count, errors, warnings)
+    return ExportGltfResult(output, skeleton.joint_count, vertex_count, animation_count, errors, warnings,
+                            triangles=triangle_count, meshes=len(meshes), morph_targets=morph_count,
+                            materials=len(materials.materials), textures=len(materials.images))
 
 
-def _add_animations(builder: GltfBuilder, asset: Asset, skeleton, joint_nodes, meters_per_unit: float, clip: str | None) -> int:
+def _blend_shape_weights(prim, times: np.ndarray) -> tuple[list[str], np.ndarray | None]:
+    """The clip's blend-shape tokens and (F, S) weights at ``times`` (None when it has none)."""
+    from pxr import UsdSkel
+
+    animation = UsdSkel.Animation(prim)
+    tokens = [str(token) for token in (animation.GetBlendShapesAttr().Get() or [])]
+    attribute = animation.GetBlendShapeWeightsAttr()
+    if not tokens or not attribute or not attribute.HasAuthoredValue():
+        return tokens, None
+    rows = []
+    for time_code in times:
+        value = attribute.Get(float(time_code))
+        if value is None or len(value) != len(tokens):
+            raise BadDataError(f"blendShapeWeights has {0 if value is None else len(value)} entries at time {time_code}, "
+                               f"expected {len(tokens)}", where=str(attribute.GetPath()))
+        rows.append(np.array(value, dtype=np.float64))
+    return tokens, np.array(rows)
+
+
+def _add_animations(builder: GltfBuilder, asset: Asset, skeleton, joint_nodes, meters_per_unit: float, clip: str | None,
+                    mesh_nodes: Sequence[tuple[int, object]] = ()) -> int:
     from pxr import UsdSkel
 
     clips = [prim for prim in asset.stage.Traverse() if prim.IsA(UsdSkel.Animation)]
@@ -232,6 +506,20 @@ def _add_animations(builder: GltfBuilder, asset: Asset, skeleton, joint_nodes, m
             channels.append(builder.add_sampler_channel(times, rotations[:, index], node, "rotation"))
             if scales is not None:
                 channels.append(builder.add_sampler_channel(times, scales[:, index], node, "scale"))
+        tokens, weights = _blend_shape_weights(prim, animation["times"]) if mesh_nodes else ([], None)
+        if weights is not None:
+            column_of = {token: column for column, token in enumerate(tokens)}
+            for node, mesh in mesh_nodes:
+                names = list(getattr(mesh, "blend_shape_names", ()))
+                if not names or not any(name in column_of for name in names):
+                    continue
+                # Shapes the clip does not drive stay at their default weight.
+                defaults = mesh.default_blend_shape_weights if mesh.default_blend_shape_weights is not None else np.zeros(len(names))
+                values = np.broadcast_to(np.asarray(defaults, dtype=np.float64), (len(times), len(names))).copy()
+                for position, name in enumerate(names):
+                    if name in column_of:
+                        values[:, position] = weights[:, column_of[name]]
+                channels.append(builder.add_sampler_channel(times, values, node, "weights"))
         builder.add_animation(prim.GetName(), channels)
         count += 1
     return count

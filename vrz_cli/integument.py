@@ -28,7 +28,7 @@ normalised and sorted by weight (UsdSkel's own utilities do the work).
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -329,7 +329,7 @@ def _read_blend_shapes(mesh_prim, binding, vertex_count: int):
 
 def _read_bound_materials(mesh_prim, triangle_faces: np.ndarray, face_count: int):
     """Materials bound to the mesh or its ``materialBind`` subsets, and the slot of every triangle."""
-    from pxr import UsdGeom, UsdShade
+    from pxr import UsdShade
 
     binding_api = UsdShade.MaterialBindingAPI(mesh_prim)
     subsets = binding_api.GetMaterialBindSubsets()
@@ -355,7 +355,6 @@ def _read_bound_materials(mesh_prim, triangle_faces: np.ndarray, face_count: int
     material, _ = binding_api.ComputeBoundMaterial()
     if material:
         return (read_material(material),), np.zeros(len(triangle_faces), dtype=np.int64)
-    del UsdGeom
     return (), None
 
 
@@ -704,14 +703,16 @@ class GeometryLevel:
 
 
 def write_geometry(stage, scope_path, skel_path, levels: Sequence[GeometryLevel], material_paths: Mapping[str, object],
-                   *, mesh_custom_data: Mapping[str, Mapping[str, object]] | None = None) -> list:
+                   *, mesh_custom_data: Mapping[str, Mapping[str, object]] | None = None,
+                   on_mesh: Callable[[object, SkinnedMesh], None] | None = None) -> list:
     """Define the meshes of every level under the Scope ``scope_path``.
 
     One level writes the meshes directly; several make a variant set
     :data:`LOD_VARIANT_SET` with one variant per level, the first selected.
     ``material_paths`` maps :attr:`MaterialData.name` to its Material prim.
-    ``mesh_custom_data`` adds custom data per mesh name. Returns the mesh
-    paths of the first level.
+    ``mesh_custom_data`` adds custom data per mesh name; ``on_mesh(prim,
+    mesh)`` is called for every mesh written, inside its variant, so callers
+    can add API schemas there. Returns the mesh paths of the first level.
     """
     from pxr import UsdGeom
 
@@ -724,8 +725,11 @@ def write_geometry(stage, scope_path, skel_path, levels: Sequence[GeometryLevel]
         written = []
         for mesh in level.meshes:
             paths = [material_paths[material.name] for material in mesh.materials]
-            written.append(write_character_mesh(stage, scope.GetPath().AppendChild(mesh.name), skel_path, mesh,
-                                                material_paths=paths, custom_data=extra.get(mesh.name)).GetPath())
+            usd_mesh = write_character_mesh(stage, scope.GetPath().AppendChild(mesh.name), skel_path, mesh,
+                                            material_paths=paths, custom_data=extra.get(mesh.name))
+            if on_mesh is not None:
+                on_mesh(usd_mesh.GetPrim(), mesh)
+            written.append(usd_mesh.GetPath())
         return written
 
     if len(levels) == 1:
