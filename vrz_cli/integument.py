@@ -619,7 +619,7 @@ def write_character_mesh(stage, mesh_path, skel_path, mesh: SkinnedMesh, *, mate
     order). One slot binds on the mesh; several bind on ``materialBind``
     GeomSubsets of the faces (``mesh.face_materials``). Returns the UsdGeom.Mesh.
     """
-    from pxr import Sdf, UsdGeom, UsdShade, UsdSkel, Vt
+    from pxr import Sdf, UsdGeom, UsdShade, Vt
 
     data = dict(mesh.custom_data)
     data.update(custom_data or {})
