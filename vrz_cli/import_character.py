@@ -1906,6 +1906,20 @@ def _check_options(options: ImportCharacterOptions) -> None:
             raise UsageError(f"--lod ratios must lie in (0, 1), got {ratio!r}")
 
 
+# Meshes with more values than this (points and blend-shape offsets) go into a
+# crate integument layer: as text they run to tens of MB and parse slowly.
+_INTEGUMENT_USDC_VALUES = 300_000
+
+
+def _integument_samples(character) -> int:
+    total = 0
+    for mesh in character.meshes:
+        total += int(np.size(mesh.points))
+        if mesh.blend_shape_offsets is not None:
+            total += int(np.size(mesh.blend_shape_offsets))
+    return total
+
+
 def import_character(path: str | os.PathLike, output: str | os.PathLike,
                      options: ImportCharacterOptions = ImportCharacterOptions()) -> ImportCharacterResult:
     """Import a ``.glb``/``.gltf``/``.vrm`` character as the new asset folder ``output``."""
@@ -1917,6 +1931,8 @@ def import_character(path: str | os.PathLike, output: str | os.PathLike,
                              motion_format=_layer_format(options, character))
     with Asset.create(folder, settings, force=options.force) as asset:
         write_skeleton_layer(asset, character)
+        if _integument_samples(character) > _INTEGUMENT_USDC_VALUES:
+            asset.set_layer_format("integument", "usdc")
         reports = write_integument_layer(asset, character, options)
         if character.clips:
             write_motion_layer(asset, character)

@@ -203,7 +203,7 @@ def retarget(source_path, target_path, output, options: RetargetOptions = Retarg
             _, after_positions = forward_kinematics(target.parents, new_rotations, new_translations)
             report = _measure(source, target, source_positions, before_positions, after_positions, source_feet, target_feet,
                               contacts, source_rate, target_rate, source_leg, target_leg, source_ground, leg_ratio,
-                              correspondence)
+                              correspondence, target_root)
         report.update(clip=clip_prim.GetName(), frames=int(new_rotations.shape[0]), seconds_of_motion=new_rotations.shape[0] / target_rate,
                       solve_seconds=round(seconds, 4), leg_ratio=leg_ratio,
                       unmapped_target_joints=list(correspondence.unmapped_target),
@@ -224,7 +224,7 @@ def _target_skeleton(asset: Asset):
 
 
 def _measure(source, target, source_positions, before, after, source_feet, target_feet, contacts, source_rate, target_rate,
-             source_leg, target_leg, source_ground, leg_ratio, correspondence) -> dict:
+             source_leg, target_leg, source_ground, leg_ratio, correspondence, target_root: int) -> dict:
     slip = {}
     for side, chain in target_feet.items():
         flags = contacts.get(side)
@@ -239,8 +239,10 @@ def _measure(source, target, source_positions, before, after, source_feet, targe
             entry["source_mps"] = contact_slip(source_ankle, source_flags, source_rate)
             entry["source_scaled_mps"] = entry["source_mps"] * leg_ratio
         slip[side] = entry
-    rest_lengths = np.linalg.norm(target.rest_translations[target.parents >= 0], axis=-1)
-    children = np.flatnonzero(target.parents >= 0)
+    # Every bone but the mapped root's link to an unmapped parent (an armature
+    # joint), which carries the root motion by design.
+    children = np.flatnonzero((target.parents >= 0) & (np.arange(target.joint_count) != target_root))
+    rest_lengths = np.linalg.norm(target.rest_translations[children], axis=-1)
     lengths = np.linalg.norm(after[:, children] - after[:, target.parents[children]], axis=-1)
     bone_error = float(np.max(np.abs(lengths - rest_lengths))) if children.size else 0.0
     pairs = correspondence.pairs
