@@ -129,3 +129,26 @@ def test_errors(assets, tmp_path):
     empty.mkdir()
     with pytest.raises(UsageError):
         retarget(assets / "35_17", empty, tmp_path / "c")
+
+
+@pytest.mark.parametrize("character", ["valid/Asian_F_1_Casual.glb", "vrm/cryptovoxels.vrm", "vrm/debug_robot.vrm",
+                                       "vrm/modifier_shapekey_vrm0.vrm"])
+def test_walk_onto_glTF_and_VRM_characters(character, assets, tmp_path):
+    from support.gltf_tools import assert_valid_glb
+    from vrz_cli.export_gltf import ExportGltfOptions, export_gltf
+    from vrz_cli.import_character import import_character
+
+    from conftest import SHARED_DATA
+
+    target = tmp_path / "character"
+    import_character(SHARED_DATA / "gltf" / character, target)
+    out = tmp_path / "out"
+    result = retarget(assets / "35_01_first210", target, out, RetargetOptions(report=True))
+    clip = result.report["clips"][0]
+    assert clip["bone_length_error_m"] < 1e-6
+    for side, slip in clip["foot_slip"].items():
+        assert slip["target_after_mps"] <= max(0.02, 0.2 * slip["source_mps"]), (side, slip)
+    glb = tmp_path / "playing.glb"
+    exported = export_gltf(out, glb, ExportGltfOptions(clip=result.clips[0], validate=False))
+    report, loaded = assert_valid_glb(glb)
+    assert report.errors == 0 and exported.animations == 1 and loaded["animations"] == 1
