@@ -277,7 +277,7 @@ def _write_output(target_asset: Asset, output: Path, target, results, options: R
     staging = make_folder(tempfile.mkdtemp(prefix=f".{output.name}.", dir=output.parent))
     try:
         copy = staging / "asset"
-        shutil.copytree(target_asset.folder, copy)
+        shutil.copytree(target_asset.folder, copy, copy_function=_link_or_copy)
         asset = Asset.open(copy / target_asset.root_path.name)
         root_path = asset.default_prim.GetPath()
         joint_paths = target.joint_paths()
@@ -313,6 +313,18 @@ def _write_output(target_asset: Asset, output: Path, target, results, options: R
     finally:
         shutil.rmtree(staging, ignore_errors=True)
     return RetargetStepResult(output / target_asset.root_path.name, clip_names, summary)
+
+
+def _link_or_copy(source: str, destination: str) -> None:
+    """Hard-link a file of the target asset into the output, copying across file systems.
+
+    Safe because vrz never edits a file in place: every write replaces the
+    file by a rename, which leaves the other link untouched.
+    """
+    try:
+        os.link(source, destination)
+    except OSError:
+        shutil.copy2(source, destination)
 
 
 def _skeleton_path(asset: Asset):
