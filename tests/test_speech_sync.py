@@ -755,3 +755,30 @@ def test_demo_makes_the_mannequin_speak(tmp_path):
     face_node = next(index for index, node in enumerate(document.json["nodes"]) if node.get("mesh") == face_mesh)
     assert any(channel["target"] == {"node": face_node, "path": "weights"}
                for animation in document.json["animations"] for channel in animation["channels"])
+
+
+def test_glb_export_writes_the_wav_beside_with_its_start_offset(tmp_path):
+    import json
+    import struct
+
+    from vrz_cli.export_gltf import ExportGltfOptions, export_gltf
+    from vrz_cli.reference import ReferenceOptions, write_reference_skeleton
+    from vrz_cli.speech_sync import SpeechSyncOptions, speech_sync
+    from vrz_cli.tts import read_wav
+
+    person = write_reference_skeleton(tmp_path / "person", ReferenceOptions(loa=1, skin=None)).asset_path.parent
+    result = speech_sync(person, tmp_path / "says", SpeechSyncOptions(text="Bob met a friend.", add_face=True))
+    glb = tmp_path / "says.glb"
+    export_gltf(result.asset_path, glb, ExportGltfOptions())
+    data = glb.read_bytes()
+    document = json.loads(data[20:20 + struct.unpack_from("<I", data, 12)[0]])
+    audio = document["extras"]["vrz"]["audio"][0]
+    assert audio["uri"] == "says.wav" and (tmp_path / "says.wav").is_file()
+    samples, rate = read_wav(tmp_path / "says.wav")
+    fps = 60.0
+    assert abs((audio["endTime"] - audio["startTime"]) - len(samples) / rate) <= 1.0 / fps
+    assert audio["startTime"] >= 0.0
+    weights_channels = [c for a in document["animations"] for c in a["channels"] if c["target"]["path"] == "weights"]
+    assert weights_channels
+    sampler = document["animations"][0]["samplers"][weights_channels[0]["sampler"]]
+    assert document["accessors"][sampler["input"]]["max"][0] >= audio["endTime"] - 1.0 / fps, "weights cover the whole utterance"

@@ -440,6 +440,9 @@ def _export_one(asset: Asset, output: Path, options: ExportGltfOptions) -> Expor
     animation_count = _add_animations(builder, asset, skeleton, joint_nodes, meters_per_unit, options.clip, mesh_nodes)
     builder.add_scene(scene_nodes, name=asset.default_prim.GetName())
     output.parent.mkdir(parents=True, exist_ok=True)
+    audio = _speech_audio(asset, output)
+    if audio:
+        builder.set_extras({"vrz": {"audio": audio}})
     builder.write_glb(output)
     errors = warnings = None
     if options.validate:
@@ -454,6 +457,43 @@ def _export_one(asset: Asset, output: Path, options: ExportGltfOptions) -> Expor
     return ExportGltfResult(output, skeleton.joint_count, vertex_count, animation_count, errors, warnings,
                             triangles=triangle_count, meshes=len(meshes), morph_targets=morph_count,
                             materials=len(materials.materials), textures=len(materials.images))
+
+
+def _speech_audio(asset: Asset, output: Path) -> list[dict]:
+    """Copy each Speech prim's WAV beside the GLB; their URIs and start offsets for the GLB's extras.
+
+    ``startTime`` is seconds from the start of the animations (time code 0),
+    where the audio must start playing for the lips to be in sync.
+    """
+    from pxr import UsdMedia
+
+    from .atomic import write_bytes
+    from .schemas import SPEECH
+
+    entries = []
+    speeches = [prim for prim in asset.stage.Traverse() if prim.GetTypeName() == SPEECH]
+    for number, prim in enumerate(speeches):
+        relationship = prim.GetRelationship("speech:audio")
+        targets = relationship.GetTargets() if relationship else []
+        audio_prim = asset.stage.GetPrimAtPath(targets[0]) if targets else None
+        if not audio_prim:
+            continue
+        audio = UsdMedia.SpatialAudio(audio_prim)
+        file_path = audio.GetFilePathAttr().Get()
+        source = Path(file_path.resolvedPath) if file_path and file_path.resolvedPath else None
+        if source is None or not source.is_file():
+            raise BadDataError("speech audio file is missing", where=str(audio_prim.GetPath()))
+        name = output.with_suffix(".wav").name if len(speeches) == 1 else f"{output.stem}_{number}.wav"
+        write_bytes(output.parent / name, source.read_bytes())
+        fps = asset.stage.GetTimeCodesPerSecond() or 24.0
+        entries.append({
+            "uri": name,
+            "startTime": float(audio.GetStartTimeAttr().Get() or 0.0) / fps,
+            "endTime": float(audio.GetEndTimeAttr().Get() or 0.0) / fps,
+            "speech": str(prim.GetPath()),
+            "text": prim.GetAttribute("speech:text").Get() or "",
+        })
+    return entries
 
 
 def _blend_shape_weights(prim, times: np.ndarray) -> tuple[list[str], np.ndarray | None]:
@@ -488,7 +528,7 @@ def _add_animations(builder: GltfBuilder, asset: Asset, skeleton, joint_nodes, m
     joint_paths = skeleton.joint_paths()
     count = 0
     for prim in clips:
-        animation = read_animation(prim)
+        animation = read_animation(prim, include_blend_shapes=bool(mesh_nodes))
         if not animation["joints"]:
             continue
         translations, rotations = animation_in_skeleton_order(animation, joint_paths, skeleton)

@@ -159,11 +159,14 @@ def _sampled(attribute, times: list[float], width: int, joint_count: int, defaul
     return result
 
 
-def read_animation(animation_prim) -> dict:
+def read_animation(animation_prim, *, include_blend_shapes: bool = False) -> dict:
     """Joint tokens, time codes and (F, J, ·) arrays of a SkelAnimation.
 
     Returns ``{"joints", "times", "translations", "rotations" (x y z w), "scales"}``.
-    Time codes are the union of the translation/rotation/scale samples.
+    Time codes are the union of the translation/rotation/scale samples, and of
+    the ``blendShapeWeights`` samples with ``include_blend_shapes`` (joint
+    values between or beyond their own samples are USD's interpolated or held
+    values).
     """
     from pxr import UsdSkel
 
@@ -172,7 +175,8 @@ def read_animation(animation_prim) -> dict:
         raise BadDataError("not a SkelAnimation", where=str(animation_prim.GetPath()))
     joints = list(animation.GetJointsAttr().Get() or [])
     attributes = (animation.GetTranslationsAttr(), animation.GetRotationsAttr(), animation.GetScalesAttr())
-    times = sorted({time for attribute in attributes for time in attribute.GetTimeSamples()}) or [0.0]
+    timed = attributes + ((animation.GetBlendShapeWeightsAttr(),) if include_blend_shapes else ())
+    times = sorted({time for attribute in timed for time in attribute.GetTimeSamples()}) or [0.0]
     count = len(joints)
     return {
         "joints": joints,
