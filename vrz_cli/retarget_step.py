@@ -41,9 +41,9 @@ from .retarget import (
     leg_length,
     transfer,
 )
-from .skeleton import forward_kinematics
+from .skeleton import forward_kinematics, partial_forward_kinematics
 from .stage import USDC_THRESHOLD, Asset
-from .usdskel import MOTION_SCOPE, read_animation, read_skeleton, write_animation
+from .usdskel import MOTION_SCOPE, SKELETON_PRIM, read_animation, read_skeleton, write_animation
 
 logger = logging.getLogger(__name__)
 
@@ -145,7 +145,8 @@ def retarget(source_path, target_path, output, options: RetargetOptions = Retarg
     """Retarget clips of ``source_path`` onto ``target_path``; write the result to ``output``."""
     from pxr import UsdGeom
 
-    source_asset, target_asset = Asset.open(source_path), Asset.open(target_path)
+    source_asset = Asset.open(source_path, only=(SKELETON_PRIM, MOTION_SCOPE))
+    target_asset = Asset.open(target_path, only=(SKELETON_PRIM, MOTION_SCOPE))
     source_prim, target_prim = find_skeleton_prim(source_asset), _target_skeleton(target_asset)
     source, target = read_skeleton(source_prim), read_skeleton(target_prim)
     for asset in (source_asset, target_asset):
@@ -187,7 +188,11 @@ def retarget(source_path, target_path, output, options: RetargetOptions = Retarg
             leg_ratio=leg_ratio, source_ground=source_ground, target_ground=target_ground, source_pose=source_pose,
         )
         new_translations, new_rotations = resample(new_translations, new_rotations, source_rate, target_rate)
-        before_pose = forward_kinematics(target.parents, new_rotations, new_translations)
+        # Cleanup and contacts need the legs only: large skeletons (hands, face) skip the rest.
+        leg_joints = [joint for chain in target_feet.values() for joint in chain]
+        before_pose = (partial_forward_kinematics(target.parents, new_rotations, new_translations, leg_joints)
+                       if leg_joints and not options.report
+                       else forward_kinematics(target.parents, new_rotations, new_translations))
         before_positions = before_pose[1]
         contacts: dict[str, np.ndarray] = {}
         if options.cleanup and target_feet:
@@ -278,7 +283,7 @@ def _write_output(target_asset: Asset, output: Path, target, results, options: R
     try:
         copy = staging / "asset"
         shutil.copytree(target_asset.folder, copy, copy_function=_link_or_copy)
-        asset = Asset.open(copy / target_asset.root_path.name)
+        asset = Asset.open(copy / target_asset.root_path.name, only=(SKELETON_PRIM, MOTION_SCOPE))
         root_path = asset.default_prim.GetPath()
         joint_paths = target.joint_paths()
         clip_names = []

@@ -137,6 +137,32 @@ def forward_kinematics(
     return world_rotations, world_positions
 
 
+def partial_forward_kinematics(
+    parents: np.ndarray, local_rotations: np.ndarray, local_translations: np.ndarray, joints
+) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`forward_kinematics` for ``joints`` and their ancestors only.
+
+    Returns full-size (F, J, 4) and (F, J, 3) arrays; entries of joints
+    outside that set are NaN. For callers that need a few chains (legs) of a
+    large skeleton (fingers, face joints).
+    """
+    parents = np.asarray(parents)
+    needed: set[int] = set()
+    for joint in joints:
+        while joint >= 0 and joint not in needed:
+            needed.add(int(joint))
+            joint = parents[joint]
+    keep = np.array(sorted(needed), dtype=np.int64)
+    position = {joint: index for index, joint in enumerate(keep)}
+    sub_parents = np.array([position[parents[joint]] if parents[joint] >= 0 else -1 for joint in keep], dtype=np.int64)
+    sub_rotations, sub_positions = forward_kinematics(sub_parents, local_rotations[:, keep], local_translations[:, keep])
+    world_rotations = np.full(local_rotations.shape, np.nan)
+    world_positions = np.full(local_translations.shape, np.nan)
+    world_rotations[:, keep] = sub_rotations
+    world_positions[:, keep] = sub_positions
+    return world_rotations, world_positions
+
+
 def local_to_world_matrices(parents: np.ndarray, local_matrices: np.ndarray) -> np.ndarray:
     """Compose (…, J, 4, 4) joint-local matrices (column vectors) into skel space."""
     local_matrices = np.asarray(local_matrices, dtype=np.float64)

@@ -235,13 +235,22 @@ def _set_layer_time_metadata(layer, time_codes_per_second: float) -> None:
 class Asset:
     """An open layered asset. Use :meth:`open` or :meth:`create`."""
 
-    def __init__(self, root_path: Path) -> None:
-        from pxr import Usd
+    def __init__(self, root_path: Path, only: tuple[str, ...] | None = None) -> None:
+        from pxr import Sdf, Usd
 
         self.root_path = Path(root_path)
         self.folder = self.root_path.parent
         self.name = self.root_path.stem
-        self.stage = Usd.Stage.Open(str(self.root_path))
+        if only:
+            # Compose only these children of the default prim: a step that needs
+            # the skeleton of a large character need not compose its meshes.
+            root_layer = Sdf.Layer.FindOrOpen(str(self.root_path))
+            if root_layer is None or not root_layer.defaultPrim:
+                raise BadDataError("not a vrz asset root layer (no defaultPrim)", where=self.root_path)
+            mask = Usd.StagePopulationMask([Sdf.Path(f"/{root_layer.defaultPrim}/{name}") for name in only])
+            self.stage = Usd.Stage.OpenMasked(str(self.root_path), mask)
+        else:
+            self.stage = Usd.Stage.Open(str(self.root_path))
         if self.stage is None:
             raise BadDataError("not a USD file", where=self.root_path)
         self._layer_files = self._read_sublayers()
@@ -264,12 +273,13 @@ class Asset:
         return path
 
     @classmethod
-    def open(cls, path: str | os.PathLike) -> "Asset":
+    def open(cls, path: str | os.PathLike, *, only: tuple[str, ...] | None = None) -> "Asset":
+        """Open an asset; ``only`` names the default prim's children to compose (all when None)."""
         from pxr import Tf
 
         root = cls.resolve_root(path)
         try:
-            return cls(root)
+            return cls(root, only)
         except Tf.ErrorException as error:
             raise BadDataError(f"cannot open as USD: {_first_line(error)}", where=root) from None
 
