@@ -159,6 +159,58 @@ def _progress_factory():
     return _Bar()
 
 
+# -- import-character --------------------------------------------------------
+def _lod_ratios(text: str | None) -> tuple[float, ...]:
+    from .errors import UsageError
+
+    if not text:
+        return ()
+    try:
+        return tuple(float(part) for part in text.split(",") if part.strip())
+    except ValueError:
+        raise UsageError(f"--lod takes comma-separated ratios such as 0.5,0.2, got {text!r}") from None
+
+
+@cli.command("import-character")
+@click.argument("input_path", metavar="FILE", type=click.Path(exists=True, dir_okay=False, path_type=Path))
+@click.option("-o", "--output", required=True, type=click.Path(path_type=Path), help="Asset folder to write.")
+@click.option("--convention", type=click.Choice(["auto", "cmu-mb", "cmu-3dsmax", "biovision", "vrm", "vrm0", "mixamo"]),
+              default="auto", show_default=True, help="Joint naming preset for H-Anim names (VRM files use their humanoid map).")
+@click.option("--map", "mapping_file", type=click.Path(exists=True, dir_okay=False), help="TOML joint mapping file.")
+@click.option("--max-texture", type=click.IntRange(min=1), help="Downscale textures larger than this many pixels.")
+@click.option("--lod", "lod", metavar="RATIOS", help="Levels of detail as triangle ratios, e.g. 0.5,0.2.")
+@click.option("--uv", type=click.Choice(["keep", "auto"]), default="keep", show_default=True,
+              help="auto: xatlas UVs for meshes that have none.")
+@click.option("--fps", "frames_per_second", type=float, help="Time-code grid for the clips (default: the keyframes' rate).")
+@click.option("--format", "layer_format", type=click.Choice(["auto", "usda", "usdc"]), default="auto", show_default=True,
+              help="Motion layer format; auto uses crate for long clips.")
+@click.option("--force", is_flag=True, help="Replace an existing asset.")
+def import_character_command(input_path, output, convention, mapping_file, max_texture, lod, uv, frames_per_second,
+                             layer_format, force) -> None:
+    """Import a glTF/GLB/VRM character (skin, meshes, materials, morph targets, clips) as a layered asset."""
+    from .import_character import ImportCharacterOptions, import_character
+
+    options = ImportCharacterOptions(
+        convention=None if convention == "auto" else convention,
+        mapping_file=mapping_file,
+        max_texture=max_texture,
+        lod=_lod_ratios(lod),
+        uv=uv,
+        frames_per_second=frames_per_second,
+        layer_format=layer_format,
+        force=force,
+    )
+    result = import_character(input_path, output, options)
+    click.echo(f"{result.asset_path}: {result.joints} joints, {result.meshes} meshes, {result.vertices} vertices, "
+               f"{result.triangles} triangles, {result.blend_shapes} blend shapes, {result.materials} materials, "
+               f"{result.textures} textures, {len(result.clips)} clips at {result.frames_per_second:g} fps; "
+               f"naming {result.convention or 'none'} ({result.hanim_mapped} H-Anim joints)"
+               + (f"; visemes from {', '.join(result.viseme_sets)}" if result.viseme_sets else ""))
+    for level in result.lods:
+        click.echo(f"  {level.name}: {level.triangles} of {level.source_triangles} triangles (ratio {level.ratio:g}), "
+                   f"Hausdorff distance {level.hausdorff:.4g} m")
+
+
 # -- export-bvh --------------------------------------------------------------
 @cli.command("export-bvh")
 @click.argument("asset", type=click.Path(exists=True, path_type=Path))
@@ -192,6 +244,8 @@ def export_gltf_command(asset, output, clip, all_clips, skin, validate) -> None:
     result = export_gltf(asset, output, ExportGltfOptions(clip=clip, skin=skin, validate=validate))
     click.echo(f"{output}: {result.joints} joints, {result.vertices} vertices, {result.animations} animations"
                + (f", validator: {result.validator_errors} errors, {result.validator_warnings} warnings" if validate else ""))
+    for lod_file in result.lod_files:
+        click.echo(f"{lod_file.path}: LOD {lod_file.variant}, {lod_file.vertices} vertices, {lod_file.triangles} triangles")
 
 
 # -- retarget -----------------------------------------------------------------
@@ -350,8 +404,125 @@ def speech_sync_command(asset, text, text_file, engine, voice, emotion, audio, a
                f" ({' '.join(filter(None, (result.engine, result.voice)))}); {result.frames} frames at {result.frames_per_second:g} fps on"
                f" {result.animation_path}; {len(result.blend_shapes)} blend shapes"
                + ("; added a face" if result.face_added else ""))
-    click.echo(f"{result.audio_path}: time codes {result.start_time_code:g}-{result.end_time_code:g},"
+    click.echo(f"{result.audio_path}: time codes {result.audio_start_time_code:g}-{result.end_time_code:g},"
                f" visual offset {result.total_offset_seconds * 1000:.1f} ms")
+
+
+# -- motion graphs ---------------------------------------------------------------
+def _seconds(text: str) -> float:
+    from .errors import UsageError
+
+    try:
+        return float(str(text).strip().removesuffix("s"))
+    except ValueError:
+        raise UsageError(f"expected seconds such as 0.3 or 0.3s, got {text!r}") from None
+
+
+@cli.command("build-graph")
+@click.argument("assets", nargs=-1, required=True, type=click.Path(exists=True, path_type=Path))
+@click.option("--strategy", type=click.Choice(["S0", "SR", "SD"], case_sensitive=False), default="S0", show_default=True,
+              help="S0 complete search, SR random pairs, SD direction classes.")
+@click.option("--cycle", is_flag=True, help="Add SC: each clip's end back to its beginning.")
+@click.option("--edges", "max_edges", type=click.IntRange(min=1), help="Transition budget of SR (default 1000).")
+@click.option("--threshold", type=float, help="θ_max for the transition cost (default 0.45).")
+@click.option("--blend", default="0.3", show_default=True, help="Blend window Δt, seconds.")
+@click.option("--seed", type=int, default=0, show_default=True, help="Seed of SR and SD.")
+@click.option("--label", "labels", multiple=True, metavar="CLIP=LABEL",
+              help="Style label for clips or assets matching CLIP (shell pattern); repeatable. Default: the clip name.")
+@click.option("-o", "--output", required=True, type=click.Path(path_type=Path), help="The new graph asset folder.")
+@click.option("--force", is_flag=True, help="Replace an existing output folder.")
+def build_graph_command(assets, strategy, cycle, max_edges, threshold, blend, seed, labels, output, force) -> None:
+    """Build a motion graph over every clip of ASSETS (one skeleton) into a new asset."""
+    from .errors import UsageError
+    from .graph_steps import BuildGraphOptions, build_graph
+
+    pairs = []
+    for text in labels:
+        pattern, separator, label = text.partition("=")
+        if not separator or not pattern or not label:
+            raise UsageError(f"--label must be CLIP=LABEL, got {text!r}")
+        pairs.append((pattern, label))
+    options = BuildGraphOptions(strategy=strategy.upper(), cycle=cycle, max_edges=max_edges, blend_window=_seconds(blend),
+                                seed=seed, labels=tuple(pairs), force=force,
+                                **({} if threshold is None else {"threshold": threshold}))
+    result = build_graph(assets, output, options)
+    candidates = ", ".join(f"{name} {count}" for name, count in result.candidates.items())
+    click.echo(f"{result.asset_path}: motion graph ({'+'.join(result.strategies)}) of {result.nodes} nodes and {result.edges} edges "
+               f"({result.transitions} transitions) over {len(result.clips)} clips, {result.clip_seconds:.2f} s")
+    click.echo(f"  candidates: {candidates}; {result.merged} proximal duplicates merged")
+    for clip, label, dropped in zip(result.clips, result.labels, result.dropped_frames):
+        click.echo(f"  clip {clip}: label {label}" + (", calibration frame 0 left out" if dropped else ""))
+    if result.pruned is not None:
+        pruned = result.pruned
+        click.echo(f"  pruned to the largest of {pruned.components} strongly connected components: removed {pruned.removed_nodes} nodes, "
+                   f"{pruned.removed_edges} edges ({pruned.removed_transitions} transitions), {pruned.removed_clip_seconds:.2f} s of clips"
+                   + (f"; clips without nodes: {', '.join(pruned.clips_without_nodes)}" if pruned.clips_without_nodes else ""))
+
+
+@cli.command("synth")
+@click.argument("graph_asset", type=click.Path(exists=True, path_type=Path))
+@click.option("--navigate", metavar="X,Z[,HEADING]", help="Walk to (X, Z) metres, optionally arriving with HEADING degrees about +Y.")
+@click.option("--pose", metavar="CLIP:FRAME", help="Reach a posture like FRAME of CLIP (name or index).")
+@click.option("--style", metavar="LABEL", help="Reach edges labelled LABEL and stay on them for --duration.")
+@click.option("--from", "start", metavar="NODE|CLIP:FRAME", help="Start node (default 0).")
+@click.option("--xi", type=click.FloatRange(0.0, 1.0), default=0.8, show_default=True, help="Weight of position against heading.")
+@click.option("--tolerance", type=click.FloatRange(min=0.0, min_open=True), default=0.3, show_default=True,
+              help="Goal radius, metres.")
+@click.option("--duration", type=float, default=2.0, show_default=True, help="Seconds of the style to reach.")
+@click.option("--name", default="synth", show_default=True, help="Name of the new clip.")
+@click.option("-o", "--output", required=True, type=click.Path(path_type=Path), help="Output asset folder.")
+@click.option("--force", is_flag=True, help="Replace an existing output folder.")
+def synth_command(graph_asset, navigate, pose, style, start, xi, tolerance, duration, name, output, force) -> None:
+    """Synthesise motion on the stored motion graph of GRAPH_ASSET into a copy of it."""
+    import math
+
+    from .errors import UsageError
+    from .graph_steps import SynthOptions, synth
+
+    goal = heading = None
+    if navigate is not None:
+        parts = navigate.split(",")
+        try:
+            values = [float(part) for part in parts]
+        except ValueError:
+            values = []
+        if len(values) not in (2, 3):
+            raise UsageError(f"--navigate must be X,Z or X,Z,HEADING, got {navigate!r}")
+        goal = (values[0], values[1])
+        heading = math.radians(values[2]) if len(values) == 3 else None
+    result = synth(graph_asset, output, SynthOptions(goal=goal, goal_heading=heading, pose=pose, style=style, start=start, xi=xi,
+                                                      tolerance=tolerance, style_duration=duration, name=name, force=force))
+    click.echo(f"{result.asset_path}: {result.query} from node {result.start_node}: clip {result.animation_path.rsplit('/', 1)[-1]}, "
+               f"{result.frames} frames at {result.frames_per_second:g} fps ({result.duration:.2f} s)")
+    click.echo(f"  path of {result.edges} edges ({result.transitions} transitions, Ξ_Q {result.quality:.3f}), "
+               f"{result.travel:.2f} m of root travel, ends at x {result.end[1]:.2f} m, z {result.end[2]:.2f} m")
+    click.echo(f"  {'reached' if result.reached else 'not reached'}; residual error {result.residual_error:.3f}")
+
+
+@cli.command("graph-eval")
+@click.argument("graph_assets", nargs=-1, required=True, type=click.Path(exists=True, path_type=Path))
+@click.option("--extent", type=float, default=20.0, show_default=True, help="Side of the square of goals.")
+@click.option("--resolution", type=click.IntRange(min=2), default=9, show_default=True, help="Goals per side.")
+@click.option("--tolerance", type=float, default=0.1, show_default=True, help="Goal radius.")
+@click.option("--target", "target_error", type=float, default=0.1, show_default=True, help="Mean error the size table looks for.")
+@click.option("--unit", type=click.Choice(["m", "height"]), default="m", show_default=True,
+              help="Unit of extent, tolerance, target and errors: metres or skeleton heights.")
+@click.option("--sweep", type=click.IntRange(1, 5), default=5, show_default=True, help="Graph sizes per strategy.")
+@click.option("-o", "--output", required=True, type=click.Path(path_type=Path), help="Report folder.")
+@click.option("--force", is_flag=True, help="Write into an existing report folder.")
+def graph_eval_command(graph_assets, extent, resolution, tolerance, target_error, unit, sweep, output, force) -> None:
+    """Navigate from the origin to a grid of goals; write heat maps, sweeps and a report."""
+    from .graph_steps import GraphEvalOptions, graph_eval
+
+    result = graph_eval(graph_assets, output, GraphEvalOptions(extent=extent, resolution=resolution, tolerance=tolerance,
+                                                               target_error=target_error, unit=unit, sweep=sweep, force=force))
+    for database in result.report["databases"]:
+        stored = database["stored"]
+        click.echo(f"{database['name']}: stored {stored['strategies']} graph, {stored['edges']} edges, mean error "
+                   f"{stored['mean_error']:.3f} {unit}, {100 * stored['reached']:.0f} % reached")
+        for family, row in database["at_target"].items():
+            click.echo(f"  {family}: mean error {row['mean_error']:.3f} {unit} with {row['edges']} edges")
+    click.echo(f"{result.report_path}: {len(result.images)} images")
 
 
 # -- demo ------------------------------------------------------------------------

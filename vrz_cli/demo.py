@@ -2,8 +2,11 @@
 
 It imports the bundled CMU walk as a layered asset with the generated
 mannequin, exports it as a GLB (checked by the Khronos glTF-Validator),
-round-trips it back to BVH, writes an H-Anim LOA-1 reference skeleton, and
-validates every asset. Each step reports what it wrote.
+round-trips it back to BVH, imports the bundled glTF character (Cesium Man:
+skin, texture, clips) with two levels of detail and exports it back to GLB,
+writes an H-Anim LOA-1 reference skeleton, and validates every asset. Each
+step reports what it wrote. Last, it builds a motion graph over two more
+sample walks and synthesises a walk to a goal on it.
 """
 
 from __future__ import annotations
@@ -38,6 +41,7 @@ def run_demo(output_dir: str | os.PathLike = "out/demo", *, validate: bool = Tru
     from .export_bvh import ExportBvhOptions, export_bvh
     from .export_gltf import ExportGltfOptions, export_gltf
     from .import_bvh import ImportBvhOptions, import_bvh
+    from .import_character import ImportCharacterOptions, import_character
     from .reference import ReferenceOptions, write_reference_skeleton
     from .validate import validate_path
 
@@ -68,11 +72,31 @@ def run_demo(output_dir: str | os.PathLike = "out/demo", *, validate: bool = Tru
     round_trip = export_bvh(imported.asset_path, bvh_path, ExportBvhOptions())
     report.outputs.append(bvh_path)
     report.lines.append(f"exported {bvh_path} ({round_trip.frames} frames, {round_trip.joints} joints)")
+    character_sample = samples_dir() / "gltf" / "CesiumMan.glb"
+    if not character_sample.is_file():
+        raise VrzError("bundled character sample is missing", where=character_sample)
+    character = import_character(character_sample, output_dir / "CesiumMan", ImportCharacterOptions(lod=(0.5,)))
+    report.outputs.append(character.asset_path)
+    lod_text = ", ".join(f"{level.name} {level.triangles} triangles, Hausdorff {level.hausdorff:.3g} m" for level in character.lods)
+    report.lines.append(
+        f"imported {character_sample.name}: {character.asset_path} ({character.joints} joints, {character.vertices} vertices, "
+        f"{character.textures} texture, {len(character.clips)} clips at {character.frames_per_second:g} fps; {lod_text})"
+    )
+    character_glb = output_dir / "CesiumMan.glb"
+    character_export = export_gltf(character.asset_path, character_glb, ExportGltfOptions(validate=validate))
+    report.outputs.append(character_glb)
+    validator = (f"; glTF-Validator: {character_export.validator_errors} errors, {character_export.validator_warnings} warnings"
+                 if validate else "")
+    report.lines.append(
+        f"exported {character_glb} ({character_export.joints} joints, {character_export.vertices} vertices, "
+        f"{character_export.animations} animations, {len(character_export.lod_files)} LOD file{validator})"
+    )
     reference = write_reference_skeleton(output_dir / "hanim_loa1", ReferenceOptions(loa=1))
     report.outputs.append(reference.asset_path)
     report.lines.append(f"wrote H-Anim LOA-1 reference skeleton {reference.asset_path} ({reference.joints} joints, {reference.sites} sites)")
+    _speak(report, imported.asset_path, output_dir, validate)
     if validate:
-        for path in (imported.asset_path, reference.asset_path):
+        for path in (imported.asset_path, character.asset_path, reference.asset_path):
             findings = validate_path(path)
             errors = [finding for finding in findings if finding.severity == "error"]
             warnings = [finding for finding in findings if finding.severity == "warning"]
@@ -80,4 +104,81 @@ def run_demo(output_dir: str | os.PathLike = "out/demo", *, validate: bool = Tru
             for finding in errors:
                 report.lines.append(f"  {finding}")
             report.failed = report.failed or bool(errors)
+    _motion_graph_step(output_dir, report, validate)
     return report
+
+
+def _motion_graph_step(output_dir: Path, report: DemoReport, validate: bool) -> None:
+    """Two sample walks of one subject into one asset, a motion graph over them, a synthesised walk to a goal, its GLB."""
+    from .export_gltf import ExportGltfOptions, export_gltf
+    from .graph_steps import BuildGraphOptions, SynthOptions, build_graph, synth
+    from .import_bvh import ImportBvhOptions, add_bvh_clip, import_bvh
+
+    walks = [samples_dir() / "bvh" / name for name in ("walk_16_23.bvh", "walk_16_27.bvh")]
+    for walk in walks:
+        if not walk.is_file():
+            raise VrzError("bundled sample is missing", where=walk)
+    library = import_bvh(walks[0], output_dir, ImportBvhOptions(skin="smooth"))
+    added = add_bvh_clip(walks[1], library.asset_path, ImportBvhOptions())
+    report.lines.append(f"imported {walks[0].name} and {walks[1].name} into {library.asset_path} (clips {library.clip}, {added.clip})")
+    graph = build_graph([library.asset_path.parent], output_dir / "walk_graph",
+                        BuildGraphOptions(strategy="S0", cycle=True, labels=(("*", "walk"),)))
+    report.outputs.append(graph.asset_path)
+    report.lines.append(f"built motion graph {graph.asset_path} (S0+SC: {graph.nodes} nodes, {graph.edges} edges, "
+                        f"{graph.transitions} transitions over {graph.clip_seconds:.2f} s of walking)")
+    goal = (1.5, 3.0)
+    walked = synth(graph.asset_path.parent, output_dir / "walk_to_goal", SynthOptions(goal=goal, name="walk_to_goal"))
+    report.outputs.append(walked.asset_path)
+    report.lines.append(
+        f"synthesised a walk to ({goal[0]:g}, {goal[1]:g}) m: {walked.asset_path} ({walked.frames} frames, {walked.duration:.2f} s, "
+        f"{walked.transitions} transitions; {'reached' if walked.reached else 'not reached'}, {walked.position_error:.2f} m from the goal)"
+    )
+    report.failed = report.failed or not walked.reached
+    glb_path = output_dir / "walk_to_goal.glb"
+    exported = export_gltf(walked.asset_path, glb_path, ExportGltfOptions(clip=walked.animation_path.rsplit("/", 1)[-1], validate=validate))
+    report.outputs.append(glb_path)
+    validator = f"; glTF-Validator: {exported.validator_errors} errors, {exported.validator_warnings} warnings" if validate else ""
+    report.lines.append(f"exported {glb_path} ({exported.animations} animation{validator})")
+    if validate:
+        from .validate import validate_path
+
+        for path in (graph.asset_path, walked.asset_path):
+            findings = validate_path(path)
+            errors = [finding for finding in findings if finding.severity == "error"]
+            warnings = [finding for finding in findings if finding.severity == "warning"]
+            report.lines.append(f"validated {path}: {len(errors)} errors, {len(warnings)} warnings")
+            report.lines.extend(f"  {finding}" for finding in errors)
+            report.failed = report.failed or bool(errors)
+
+
+# Short enough to fit the walk clip (1.75 s), whose samples set the GLB's frames.
+DEMO_SENTENCE = "Hello, my name is Bob."
+
+
+def _speak(report: DemoReport, walk_asset: Path, output_dir: Path, validate: bool) -> None:
+    """The walking mannequin says :data:`DEMO_SENTENCE` on a generated head: USD, WAV and GLB, validated."""
+    from .export_gltf import ExportGltfOptions, export_gltf
+    from .speech_sync import SpeechSyncOptions, speech_sync
+    from .validate import validate_path
+
+    speaking = speech_sync(walk_asset, output_dir / f"{walk_asset.stem}_speaking",
+                           SpeechSyncOptions(text=DEMO_SENTENCE, add_face=True))
+    report.outputs += [speaking.asset_path, speaking.audio_path]
+    report.lines.append(
+        f"made {walk_asset.stem} say {DEMO_SENTENCE!r}: {speaking.asset_path} ({speaking.phones} phones,"
+        f" {speaking.duration_seconds:.2f} s of audio in {speaking.audio_path}, {speaking.frames} frames of"
+        f" {len(speaking.blend_shapes)} blend-shape weights on a generated head)"
+    )
+    glb_path = output_dir / f"{speaking.asset_path.stem}.glb"
+    exported = export_gltf(speaking.asset_path, glb_path, ExportGltfOptions(validate=validate))
+    report.outputs.append(glb_path)
+    validator = f"; glTF-Validator: {exported.validator_errors} errors, {exported.validator_warnings} warnings" if validate else ""
+    report.lines.append(f"exported {glb_path} ({exported.vertices} vertices, {exported.morph_targets} morph targets,"
+                        f" {exported.animations} animation{validator})")
+    if validate:
+        findings = validate_path(speaking.asset_path)
+        errors = [finding for finding in findings if finding.severity == "error"]
+        warnings = [finding for finding in findings if finding.severity == "warning"]
+        report.lines.append(f"validated {speaking.asset_path}: {len(errors)} errors, {len(warnings)} warnings")
+        report.lines.extend(f"  {finding}" for finding in errors)
+        report.failed = report.failed or bool(errors)
