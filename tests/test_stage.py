@@ -176,3 +176,10 @@ def test_asset_output_is_deterministic(tmp_path):
         name = f"{entity}.usda"
         assert (first.parent / name).read_bytes() == (second.parent / name).read_bytes()
     assert os.fspath(tmp_path) not in first.read_text()
+
+
+def test_asset_named_after_a_layer_is_refused(tmp_path):
+    with pytest.raises(UsageError, match="named after a layer"):
+        with Asset.create(tmp_path / "motion", StageSettings()):
+            pass
+    assert not (tmp_path / "motion").exists()

@@ -293,6 +293,9 @@ class Asset:
         complete.
         """
         folder = Path(folder)
+        if folder.name in ENTITIES:
+            # The root layer <name>.usda would be the entity layer of that name.
+            raise UsageError(f"an asset may not be named after a layer ({folder.name!r}); choose another output name", where=folder)
         if folder.exists() and not force:
             raise UsageError("output exists (use --force to replace it)", where=folder)
         if settings.motion_format not in LAYER_FORMATS:
