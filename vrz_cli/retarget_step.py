@@ -18,9 +18,6 @@ from __future__ import annotations
 
 import json
 import logging
-import os
-import shutil
-import tempfile
 import time
 import tomllib
 from dataclasses import dataclass
@@ -29,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from . import quat
-from .atomic import make_folder, write_text
+from .atomic import write_text
 from .errors import BadDataError, UsageError
 from .export_bvh import animation_in_skeleton_order, find_skeleton_prim
 from .retarget import (
@@ -274,19 +271,11 @@ def _measure(source, target, source_positions, before, after, source_feet, targe
 def _write_output(target_asset: Asset, output: Path, target, results, options: RetargetOptions, correspondence) -> RetargetStepResult:
     from pxr import Sdf, UsdGeom, UsdSkel
 
-    if output.exists() and not options.force:
-        raise UsageError("output exists (use --force to replace it)", where=output)
-    if output.resolve() == target_asset.folder.resolve():
-        raise UsageError("the output must be a new folder, not the target asset itself", where=output)
-    output.parent.mkdir(parents=True, exist_ok=True)
-    staging = make_folder(tempfile.mkdtemp(prefix=f".{output.name}.", dir=output.parent))
-    try:
-        copy = staging / "asset"
-        shutil.copytree(target_asset.folder, copy, copy_function=_link_or_copy)
-        asset = Asset.open(copy / target_asset.root_path.name, only=(SKELETON_PRIM, MOTION_SCOPE))
+    joint_paths = target.joint_paths()
+    clip_names = []
+    summary = {"clips": [result[4] for result in results]}
+    with Asset.derive(target_asset.root_path, output, force=options.force, only=(SKELETON_PRIM, MOTION_SCOPE)) as asset:
         root_path = asset.default_prim.GetPath()
-        joint_paths = target.joint_paths()
-        clip_names = []
         samples = sum(result[2].shape[0] * result[2].shape[1] for result in results)
         if samples > USDC_THRESHOLD:
             asset.set_layer_format("motion", "usdc")
@@ -308,28 +297,10 @@ def _write_output(target_asset: Asset, output: Path, target, results, options: R
                     UsdSkel.BindingAPI(skel_prim).CreateAnimationSourceRel().SetTargets([clip_path])
         longest = max(result[2].shape[0] for result in results)
         asset.update_time_range(0, max(asset.stage.GetEndTimeCode(), longest - 1))
-        summary = {"clips": [result[4] for result in results]}
         if options.report:
-            write_text(copy / "retarget-report.json", json.dumps(summary, indent=2, sort_keys=True) + "\n")
-        asset.close()
-        if output.exists():
-            shutil.rmtree(output)
-        os.replace(copy, output)
-    finally:
-        shutil.rmtree(staging, ignore_errors=True)
-    return RetargetStepResult(output / target_asset.root_path.name, clip_names, summary)
-
-
-def _link_or_copy(source: str, destination: str) -> None:
-    """Hard-link a file of the target asset into the output, copying across file systems.
-
-    Safe because vrz never edits a file in place: every write replaces the
-    file by a rename, which leaves the other link untouched.
-    """
-    try:
-        os.link(source, destination)
-    except OSError:
-        shutil.copy2(source, destination)
+            write_text(asset.folder / "retarget-report.json", json.dumps(summary, indent=2, sort_keys=True) + "\n")
+        root_name = asset.root_path.name
+    return RetargetStepResult(output / root_name, clip_names, summary)
 
 
 def _skeleton_path(asset: Asset):

@@ -75,26 +75,23 @@ place, so a failed step leaves nothing behind.
 
 from __future__ import annotations
 
-import contextlib
 import logging
 import math
 import os
-import shutil
-import tempfile
 import time
 import unicodedata
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from types import MappingProxyType
-from typing import Iterator, Mapping
+from typing import Mapping
 
 import numpy as np
 
-from .atomic import atomic_output, make_folder
+from .atomic import atomic_output
 from .coarticulation import EMOTIONS, CoarticulationOptions
 from .errors import BadDataError, UsageError
 from .schemas import SPEECH, VISEME_SET_API
-from .stage import Asset, ENTITIES
+from .stage import Asset
 from .tts import DEFAULT_MAX_CHUNK_CHARACTERS, Utterance
 from .visemes import VISEME_15_TO_9, VISEMES_9, VISEMES_15
 
@@ -852,38 +849,6 @@ def _same_asset(root: Path, output: Path) -> bool:
     return output == root.parent.resolve() or output == root.resolve()
 
 
-@contextlib.contextmanager
-def _asset_copy(source_root: Path, output: Path, force: bool) -> Iterator[Asset]:
-    """An open copy of the asset, moved to ``output`` when the block succeeds."""
-    source_folder = source_root.parent.resolve()
-    target = output.resolve()
-    if source_folder in target.parents:
-        raise UsageError("the output folder may not lie inside the asset folder", where=output)
-    if output.exists() and not force:
-        raise UsageError("output exists (use --force to replace it)", where=output)
-    output.parent.mkdir(parents=True, exist_ok=True)
-    staging = make_folder(tempfile.mkdtemp(prefix=f".{output.name}.", dir=output.parent))
-    try:
-        copy = staging / output.name
-        shutil.copytree(source_folder, copy, ignore=shutil.ignore_patterns(".*"))
-        root = copy / f"{output.name}.usda"
-        if source_root.name != root.name:
-            if root.exists() or root.stem in ENTITIES:
-                raise UsageError(f"output name {output.name!r} clashes with a file of the asset", where=output)
-            os.replace(copy / source_root.name, root)
-        asset = Asset.open(root)
-        yield asset
-        asset.close()
-        if output.exists():
-            retired = Path(tempfile.mkdtemp(prefix=f".{output.name}.old.", dir=output.parent))
-            os.replace(output, retired / output.name)
-            os.replace(copy, output)
-            shutil.rmtree(retired, ignore_errors=True)
-        else:
-            os.replace(copy, output)
-    finally:
-        shutil.rmtree(staging, ignore_errors=True)
-
 
 def speech_sync(asset_path: str | os.PathLike, output: str | os.PathLike,
                 options: SpeechSyncOptions) -> SpeechSyncResult:
@@ -917,7 +882,7 @@ def speech_sync(asset_path: str | os.PathLike, output: str | os.PathLike,
         source.close()
     else:
         source.close()
-        with _asset_copy(source_root, output, options.force) as copy:
+        with Asset.derive(source_root, output, force=options.force) as copy:
             result = write_speech(copy, utterance, options)
         result = replace(result, asset_path=output / result.asset_path.name, audio_path=output / AUDIO_FILE)
     finished = time.perf_counter()

@@ -71,6 +71,25 @@ def _atomic_export(layer, final_path: Path) -> None:
             raise BadDataError("could not write layer", where=final_path)
 
 
+def _move_into_place(staging: Path, final: Path) -> None:
+    """Rename a finished folder to ``final``; an existing one is swapped out only then."""
+    if final.exists():
+        retired = Path(tempfile.mkdtemp(prefix=f".{final.name}.old.", dir=final.parent))
+        os.replace(final, retired / final.name)
+        os.replace(staging, final)
+        shutil.rmtree(retired, ignore_errors=True)
+    else:
+        os.replace(staging, final)
+
+
+def _link_or_copy(source: str, destination: str) -> None:
+    """Hard-link a file into a derived asset, copying across file systems."""
+    try:
+        os.link(source, destination)
+    except OSError:
+        shutil.copy2(source, destination)
+
+
 @dataclass
 class ChangeSet:
     """Paths reported by USD change notices since a view last looked.
@@ -307,16 +326,47 @@ class Asset:
             asset = cls(root)
             yield asset
             asset.close()
-            if folder.exists():
-                retired = Path(tempfile.mkdtemp(prefix=f".{folder.name}.old.", dir=folder.parent))
-                os.replace(folder, retired / folder.name)
-                os.replace(staging, folder)
-                shutil.rmtree(retired, ignore_errors=True)
-            else:
-                os.replace(staging, folder)
+            _move_into_place(staging, folder)
         finally:
-            if staging.exists():
-                shutil.rmtree(staging, ignore_errors=True)
+            shutil.rmtree(staging, ignore_errors=True)
+
+    @classmethod
+    @contextlib.contextmanager
+    def derive(cls, source: str | os.PathLike, output: str | os.PathLike, *, force: bool = False,
+               only: tuple[str, ...] | None = None) -> Iterator["Asset"]:
+        """An open copy of the asset at ``source``, moved to the folder ``output`` when the block succeeds.
+
+        The copy's root layer is renamed ``<output name>.usda``; its files are
+        hard links where the file system allows (vrz replaces files, never
+        edits them in place, so the source stays untouched). ``only`` is as for
+        :meth:`open`.
+        """
+        source_root = cls.resolve_root(source)
+        source_folder = source_root.parent.resolve()
+        output = Path(output)
+        target = output.resolve()
+        if target == source_folder or source_folder in target.parents:
+            raise UsageError("the output must be a new folder outside the source asset", where=output)
+        if output.name in ENTITIES:
+            raise UsageError(f"an asset may not be named after a layer ({output.name!r}); choose another output name", where=output)
+        if output.exists() and not force:
+            raise UsageError("output exists (use --force to replace it)", where=output)
+        output.parent.mkdir(parents=True, exist_ok=True)
+        staging = make_folder(tempfile.mkdtemp(prefix=f".{output.name}.", dir=output.parent))
+        try:
+            copy = staging / output.name
+            shutil.copytree(source_folder, copy, ignore=shutil.ignore_patterns(".*"), copy_function=_link_or_copy)
+            root = copy / f"{output.name}.usda"
+            if source_root.name != root.name:
+                if root.exists():
+                    raise UsageError(f"output name {output.name!r} clashes with a file of the asset", where=output)
+                os.replace(copy / source_root.name, root)
+            asset = cls.open(root, only=only)
+            yield asset
+            asset.close()
+            _move_into_place(copy, output)
+        finally:
+            shutil.rmtree(staging, ignore_errors=True)
 
     @staticmethod
     def _write_new(folder: Path, name: str, settings: StageSettings) -> Path:
