@@ -94,7 +94,11 @@ def run_demo(output_dir: str | os.PathLike = "out/demo", *, validate: bool = Tru
     reference = write_reference_skeleton(output_dir / "hanim_loa1", ReferenceOptions(loa=1))
     report.outputs.append(reference.asset_path)
     report.lines.append(f"wrote H-Anim LOA-1 reference skeleton {reference.asset_path} ({reference.joints} joints, {reference.sites} sites)")
-    _retarget_step(report, imported.asset_path, reference.asset_path, output_dir, validate)
+    _retarget_step(report, imported.asset_path, reference.asset_path, output_dir / "walk_on_hanim_loa1", validate)
+    robot = import_character(samples_dir() / "gltf" / "debug_robot.vrm", output_dir / "debug_robot", ImportCharacterOptions())
+    report.outputs.append(robot.asset_path)
+    report.lines.append(f"imported debug_robot.vrm: {robot.asset_path} ({robot.joints} joints, naming {robot.convention})")
+    _retarget_step(report, imported.asset_path, robot.asset_path, output_dir / "walk_on_debug_robot", validate)
     _speak(report, imported.asset_path, output_dir, validate)
     if validate:
         for path in (imported.asset_path, character.asset_path, reference.asset_path):
@@ -109,20 +113,19 @@ def run_demo(output_dir: str | os.PathLike = "out/demo", *, validate: bool = Tru
     return report
 
 
-def _retarget_step(report: DemoReport, source: Path, target: Path, output_dir: Path, validate: bool) -> None:
-    """The sample walk onto the H-Anim reference humanoid (other proportions and rest pose), feet cleaned, as GLB."""
+def _retarget_step(report: DemoReport, source: Path, target: Path, out: Path, validate: bool) -> None:
+    """The sample walk onto another humanoid (other proportions, rest pose and joints), feet cleaned, as GLB."""
     from .export_gltf import ExportGltfOptions, export_gltf
     from .retarget_step import RetargetOptions, retarget
 
-    out = output_dir / "walk_on_hanim_loa1"
     result = retarget(source.parent, target.parent, out, RetargetOptions(report=True))
     clip = result.report["clips"][0]
     slips = ", ".join(f"{side} {slip['target_before_mps']:.3f} → {slip['target_after_mps']:.3f} m/s"
                       for side, slip in sorted(clip["foot_slip"].items()))
     report.outputs.append(result.asset_path)
-    report.lines.append(f"retargeted {source.stem} onto the reference skeleton: {result.asset_path} "
+    report.lines.append(f"retargeted {source.stem} onto {target.stem}: {result.asset_path} "
                         f"({clip['frames']} frames, leg ratio {clip['leg_ratio']:.3f}; foot slip during contact {slips})")
-    glb = output_dir / "walk_on_hanim_loa1.glb"
+    glb = out.with_suffix(".glb")
     exported = export_gltf(result.asset_path, glb, ExportGltfOptions(clip=result.clips[0], validate=validate))
     report.outputs.append(glb)
     validator = f"; glTF-Validator: {exported.validator_errors} errors, {exported.validator_warnings} warnings" if validate else ""
