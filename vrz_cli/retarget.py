@@ -40,7 +40,7 @@ import numpy as np
 
 from . import ik, quat
 from .errors import BadDataError
-from .skeleton import Skeleton, depth_levels, forward_kinematics
+from .skeleton import Skeleton, depth_levels, forward_kinematics, partial_forward_kinematics
 
 logger = logging.getLogger(__name__)
 
@@ -251,11 +251,21 @@ def transfer(source: Skeleton, source_translations: np.ndarray, source_rotations
     )
     mapped_world = quat.multiply(source_world[:, mapped_source], offsets[None])
     target_world = np.empty((frame_count, target.joint_count, 4))
-    target_local = np.empty((frame_count, target.joint_count, 4))
+    # Joints outside every path from a root to a mapped joint (fingers and face
+    # joints without partners) keep their rest rotation and need no world pose.
+    target_local = np.broadcast_to(target.rest_rotations, (frame_count, target.joint_count, 4)).copy()
     is_mapped = np.zeros(target.joint_count, dtype=bool)
     is_mapped[mapped_target] = True
+    on_mapped_path = np.zeros(target.joint_count, dtype=bool)
+    for joint in mapped_target:
+        while joint >= 0 and not on_mapped_path[joint]:
+            on_mapped_path[joint] = True
+            joint = target.parents[joint]
     target_world[:, mapped_target] = mapped_world
     for level in depth_levels(target.parents):
+        level = level[on_mapped_path[level]]
+        if level.size == 0:
+            continue
         parents = target.parents[level]
         has_parent = parents >= 0
         parent_world = np.where(has_parent[None, :, None], target_world[:, np.maximum(parents, 0)], quat.IDENTITY)
@@ -275,9 +285,10 @@ def transfer(source: Skeleton, source_translations: np.ndarray, source_rotations
     else:
         # The mapped root sits below unmapped joints (an armature): express its
         # world position in the parent's frame, which keeps its rest pose.
-        _, parent_positions = forward_kinematics(target.parents, target_local, translations)
+        _, parent_positions = partial_forward_kinematics(target.parents, target_local, translations, [root_parent])
         translations[:, target_root] = quat.rotate(quat.conjugate(target_world[:, root_parent]), scaled - parent_positions[:, root_parent])
-    return translations, quat.make_continuous(target_local)
+    target_local[:, on_mapped_path] = quat.make_continuous(target_local[:, on_mapped_path])
+    return translations, target_local
 
 
 def cleanup_footskate(target: Skeleton, translations: np.ndarray, rotations: np.ndarray, feet: dict[str, tuple[int, int, int]],
