@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -152,3 +153,57 @@ def test_walk_onto_glTF_and_VRM_characters(character, assets, tmp_path):
     exported = export_gltf(out, glb, ExportGltfOptions(clip=result.clips[0], validate=False))
     report, loaded = assert_valid_glb(glb)
     assert report.errors == 0 and exported.animations == 1 and loaded["animations"] == 1
+
+
+def test_cesium_man_with_the_shipped_naming_map(assets, tmp_path):
+    """Cesium Man's joints are unnamed; samples/maps/CesiumMan.toml gives them H-Anim names on import."""
+    from conftest import REPO
+    from vrz_cli.import_character import ImportCharacterOptions, import_character
+
+    target = tmp_path / "cesium"
+    import_character(REPO / "samples" / "gltf" / "CesiumMan.glb", target,
+                     ImportCharacterOptions(mapping_file=str(REPO / "samples" / "maps" / "CesiumMan.toml")))
+    result = retarget(assets / "35_01_first210", target, tmp_path / "out", RetargetOptions(report=True))
+    clip = result.report["clips"][0]
+    assert clip["unmapped_target_joints"] == ["node12"]
+    for side, slip in clip["foot_slip"].items():
+        assert slip["target_after_mps"] <= max(0.02, 0.2 * slip["source_mps"]), (side, slip)
+
+
+def test_bad_sources_and_targets(assets, tmp_path):
+    from pxr import Sdf, Usd, UsdSkel
+
+    from vrz_cli.stage import StageSettings
+
+    with Asset.create(tmp_path / "bare", StageSettings()):
+        pass
+    with pytest.raises(BadDataError, match="no skeleton"):
+        retarget(assets / "35_17", tmp_path / "bare", tmp_path / "a")
+
+    def broken_copy(name, edit):
+        import shutil
+
+        folder = tmp_path / name
+        shutil.copytree(assets / "35_17", folder)
+        stage = Usd.Stage.Open(str(Asset.resolve_root(folder)))
+        motion_layer = next(layer for layer in stage.GetLayerStack() if Path(layer.identifier).stem == "motion")
+        stage.SetEditTarget(Usd.EditTarget(motion_layer))
+        clip = next(p for p in stage.Traverse() if p.IsA(UsdSkel.Animation))
+        edit(UsdSkel.Animation(clip))
+        motion_layer.Save()
+        return folder
+
+    def clear_samples(animation):
+        for attribute in (animation.GetRotationsAttr(), animation.GetTranslationsAttr()):
+            attribute.Clear()
+
+    def poison(animation):
+        values = list(animation.GetTranslationsAttr().Get(3))
+        values[2] = (float("nan"), 0.0, 0.0)
+        animation.GetTranslationsAttr().Set(values, 3.0)
+
+    with pytest.raises(BadDataError, match="zero frames"):
+        retarget(broken_copy("empty_clip", clear_samples), assets / "loa1", tmp_path / "b")
+    with pytest.raises(BadDataError, match="NaN"):
+        retarget(broken_copy("nan_clip", poison), assets / "loa1", tmp_path / "c")
+    assert not any((tmp_path / name).exists() for name in ("a", "b", "c"))

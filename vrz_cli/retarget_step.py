@@ -172,9 +172,10 @@ def retarget(source_path, target_path, output, options: RetargetOptions = Retarg
     for clip_prim in _source_clips(source_asset, source_prim, options):
         started = time.perf_counter()
         animation = read_animation(clip_prim)
-        translations, rotations = animation_in_skeleton_order(animation, source.joint_paths(), source)
-        if translations.shape[0] == 0 or not animation["joints"]:
+        sampled = any(clip_prim.GetAttribute(name).GetNumTimeSamples() for name in ("rotations", "translations"))
+        if not sampled or not animation["joints"]:
             raise BadDataError("source clip has zero frames", where=str(clip_prim.GetPath()))
+        translations, rotations = animation_in_skeleton_order(animation, source.joint_paths(), source)
         if not (np.all(np.isfinite(translations)) and np.all(np.isfinite(rotations))):
             raise BadDataError("source clip contains NaN or infinite values", where=str(clip_prim.GetPath()))
         source_pose = forward_kinematics(source.parents, rotations, translations)
