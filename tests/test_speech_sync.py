@@ -275,7 +275,13 @@ def test_only_the_speech_layer_is_written(walk_asset, tmp_path):
     after = file_digests(output)
     renamed_root = {("copy.usda" if name == f"{walk_asset.name}.usda" else name): digest for name, digest in before.items()}
     changed = {name for name in after if after[name] != renamed_root.get(name)}
-    assert changed == {"speech.usda", "speech.wav"}
+    # The root layer (the manifest) changes only to widen the time range to the longer speech.
+    assert changed == {"speech.usda", "speech.wav", "copy.usda"}
+    from pxr import Usd
+
+    stage = Usd.Stage.Open(str(output / "copy.usda"))
+    audio = next(prim for prim in stage.Traverse() if prim.GetTypeName() == "SpatialAudio")
+    assert stage.GetEndTimeCode() >= audio.GetAttribute("endTime").Get()
 
     in_place = tmp_path / "in_place"
     shutil.copytree(walk_asset, in_place)
@@ -284,7 +290,7 @@ def test_only_the_speech_layer_is_written(walk_asset, tmp_path):
     result = run("speech-sync", in_place, "--text", "Pick a peck of pickled peppers.", "--add-face", "-o", in_place)
     assert result.exit_code == 0, result.stderr
     after = file_digests(in_place)
-    assert {name for name in after if after[name] != before.get(name)} == {"speech.usda", "speech.wav"}
+    assert {name for name in after if after[name] != before.get(name)} == {"speech.usda", "speech.wav", "in_place.usda"}
 
 
 def test_bound_animation_gets_an_over_and_no_animation_gets_one_defined(walk_asset, spoken, tmp_path):

@@ -746,6 +746,17 @@ def _write_speech_prims(stage, utterance: Utterance, options: SpeechSyncOptions,
         speech.SetCustomDataByKey("vrz:recording", Path(options.audio).name)
 
 
+def _cover_time_range(asset: Asset, start: float, end: float) -> None:
+    """Widen the stage's time range (the root layer, the asset's manifest) to the utterance, if needed."""
+    stage = asset.stage
+    if stage.HasAuthoredTimeCodeRange():
+        current_start, current_end = stage.GetStartTimeCode(), stage.GetEndTimeCode()
+        if current_start <= start and end <= current_end:
+            return
+        start, end = min(start, current_start), max(end, current_end)
+    asset.update_time_range(start, math.ceil(end))
+
+
 def write_speech(asset: Asset, utterance: Utterance, options: SpeechSyncOptions) -> SpeechSyncResult:
     """Write ``utterance`` into the speech layer of the open ``asset`` (and its WAV into the asset folder).
 
@@ -805,6 +816,8 @@ def write_speech(asset: Asset, utterance: Utterance, options: SpeechSyncOptions)
             end_time_code = audio_start + utterance.duration * time_codes_per_second
             _write_speech_prims(stage, utterance, options, coarticulation, audio_start, end_time_code,
                                 frames_per_second)
+    last_time_code = float(time_codes[-1]) if len(time_codes) else end_time_code
+    _cover_time_range(asset, float(options.start_time_code), max(end_time_code, last_time_code))
     written = time.perf_counter()
     timings["curves"] = curves_done - curves_started
     timings["layer_write"] = (written - started) - timings["curves"]
