@@ -163,13 +163,15 @@ def markdown(results: dict) -> str:
     return "\n".join(lines)
 
 
-def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--sentences", type=int, default=5, help="random sentences per length (default 5)")
+def parse_arguments(argv, description: str, engines: tuple[str, ...], default_engines: tuple[str, ...],
+                    default_sentences: int):
+    """Command line shared by the speech benchmarks: ``(arguments, lengths, engines)``."""
+    parser = argparse.ArgumentParser(description=description)
+    parser.add_argument("--sentences", type=int, default=default_sentences,
+                        help=f"random sentences per length (default {default_sentences})")
     parser.add_argument("--lengths", default=",".join(map(str, DEFAULT_LENGTHS)),
                         help="comma-separated sentence lengths in words, or a range like 1-30")
-    parser.add_argument("--engines", default="espeak,festival-server,festival-batch",
-                        help="comma-separated: espeak, festival-server, festival-batch")
+    parser.add_argument("--engines", default=",".join(default_engines), help=f"comma-separated: {', '.join(engines)}")
     parser.add_argument("--seed", type=int, default=2007)
     parser.add_argument("--json", action="store_true", help="print JSON instead of Markdown")
     arguments = parser.parse_args(argv)
@@ -182,10 +184,16 @@ def main(argv=None) -> int:
         lengths = [int(part) for part in arguments.lengths.split(",") if part]
     if not lengths or min(lengths) < 1:
         parser.error(f"sentence lengths must be positive, got {arguments.lengths!r}")
-    engines = [name for name in arguments.engines.split(",") if name]
-    unknown = sorted(set(engines) - {"espeak", "festival-server", "festival-batch"})
+    chosen = [name for name in arguments.engines.split(",") if name]
+    unknown = sorted(set(chosen) - set(engines))
     if unknown:
         parser.error(f"unknown engines {unknown!r}")
+    return arguments, lengths, chosen
+
+
+def main(argv=None) -> int:
+    engines = ("espeak", "festival-server", "festival-batch")
+    arguments, lengths, engines = parse_arguments(argv, __doc__.split("\n\n")[0], engines, engines, 5)
     results = measure(lengths, arguments.sentences, arguments.seed, engines)
     print(json.dumps(results, indent=2) if arguments.json else markdown(results))
     return 0

@@ -34,7 +34,6 @@ Usage::
 
 from __future__ import annotations
 
-import argparse
 import json
 import statistics
 import sys
@@ -49,7 +48,7 @@ REPO = BENCHMARKS.parent
 sys.path.insert(0, str(REPO))
 sys.path.insert(0, str(BENCHMARKS))
 
-from bench_speech import sentences_for  # noqa: E402  (benchmarks/bench_speech.py)
+from bench_speech import parse_arguments, sentences_for  # noqa: E402  (benchmarks/bench_speech.py)
 from machine import machine_details  # noqa: E402  (benchmarks/machine.py)
 from vrz_cli import tts, tts_espeak, tts_festival, visemes  # noqa: E402
 from vrz_cli.export_gltf import ExportGltfOptions, export_gltf  # noqa: E402
@@ -57,7 +56,6 @@ from vrz_cli.import_bvh import ImportBvhOptions, import_bvh  # noqa: E402
 from vrz_cli.speech_sync import SpeechSyncOptions, speech_sync, write_speech  # noqa: E402
 from vrz_cli.stage import Asset  # noqa: E402
 
-DEFAULT_LENGTHS = (1, 2, 5, 10, 15, 20, 25, 30)
 ENGINES = ("espeak", "festival-server")
 STAGES = ("synthesis", "phones", "curves", "layer", "glb")
 GOALS_SECONDS = {"espeak": 0.38, "festival-server": 0.6}
@@ -211,27 +209,7 @@ def markdown(results: dict) -> str:
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--sentences", type=int, default=50, help="random sentences per length (default 50)")
-    parser.add_argument("--lengths", default=",".join(map(str, DEFAULT_LENGTHS)),
-                        help="comma-separated sentence lengths in words, or a range like 1-30")
-    parser.add_argument("--engines", default=",".join(ENGINES), help="comma-separated: espeak, festival-server")
-    parser.add_argument("--seed", type=int, default=2007)
-    parser.add_argument("--json", action="store_true", help="print JSON instead of Markdown")
-    arguments = parser.parse_args(argv)
-    if arguments.sentences < 1:
-        parser.error(f"--sentences must be at least 1, got {arguments.sentences!r}")
-    if "-" in arguments.lengths:
-        low, high = (int(part) for part in arguments.lengths.split("-"))
-        lengths = list(range(low, high + 1))
-    else:
-        lengths = [int(part) for part in arguments.lengths.split(",") if part]
-    if not lengths or min(lengths) < 1:
-        parser.error(f"sentence lengths must be positive, got {arguments.lengths!r}")
-    engines = [name for name in arguments.engines.split(",") if name]
-    unknown = sorted(set(engines) - set(ENGINES))
-    if unknown:
-        parser.error(f"unknown engines {unknown!r}")
+    arguments, lengths, engines = parse_arguments(argv, __doc__.split("\n\n")[0], ENGINES, ENGINES, 50)
     results = measure(lengths, arguments.sentences, arguments.seed, engines)
     print(json.dumps(results, indent=2) if arguments.json else markdown(results))
     return 0
