@@ -71,6 +71,15 @@ def _atomic_export(layer, final_path: Path) -> None:
             raise BadDataError("could not write layer", where=final_path)
 
 
+def _check_new_output(folder: Path, force: bool) -> None:
+    """Refuse an output folder named after an entity layer, or an existing one without ``force``."""
+    if folder.name in ENTITIES:
+        # The root layer <name>.usda would be the entity layer of that name.
+        raise UsageError(f"an asset may not be named after a layer ({folder.name!r}); choose another output name", where=folder)
+    if folder.exists() and not force:
+        raise UsageError("output exists (use --force to replace it)", where=folder)
+
+
 def _move_into_place(staging: Path, final: Path) -> None:
     """Rename a finished folder to ``final``; an existing one is swapped out only then."""
     if final.exists():
@@ -312,11 +321,7 @@ class Asset:
         complete.
         """
         folder = Path(folder)
-        if folder.name in ENTITIES:
-            # The root layer <name>.usda would be the entity layer of that name.
-            raise UsageError(f"an asset may not be named after a layer ({folder.name!r}); choose another output name", where=folder)
-        if folder.exists() and not force:
-            raise UsageError("output exists (use --force to replace it)", where=folder)
+        _check_new_output(folder, force)
         if settings.motion_format not in LAYER_FORMATS:
             raise UsageError(f"layer format must be one of {LAYER_FORMATS}, got {settings.motion_format!r}")
         folder.parent.mkdir(parents=True, exist_ok=True)
@@ -347,10 +352,7 @@ class Asset:
         target = output.resolve()
         if target == source_folder or source_folder in target.parents:
             raise UsageError("the output must be a new folder outside the source asset", where=output)
-        if output.name in ENTITIES:
-            raise UsageError(f"an asset may not be named after a layer ({output.name!r}); choose another output name", where=output)
-        if output.exists() and not force:
-            raise UsageError("output exists (use --force to replace it)", where=output)
+        _check_new_output(output, force)
         output.parent.mkdir(parents=True, exist_ok=True)
         staging = make_folder(tempfile.mkdtemp(prefix=f".{output.name}.", dir=output.parent))
         try:
