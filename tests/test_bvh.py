@@ -152,9 +152,24 @@ SMALL_FIRST_ROW_LINE = 19
 # -- real files -------------------------------------------------------------
 
 
+BANDAI = "bandai1"
+
+
 def test_expected_table_covers_every_shared_file():
     found = {path.relative_to(BVH_DIR).as_posix() for path in BVH_DIR.rglob("*.bvh")}
-    assert found == set(EXPECTED)
+    assert found - {name for name in found if name.startswith(f"{BANDAI}/")} == set(EXPECTED)
+
+
+def test_bandai_library_parses_with_its_stated_skeleton():
+    # SOURCES.md: 174 files, one skeleton of 22 joints with 6 channels each, 30 fps.
+    paths = sorted((BVH_DIR / BANDAI).glob("*.bvh"))
+    assert len(paths) == 174
+    for path in paths:
+        parsed = read_bvh(path)
+        assert (parsed.joint_count, parsed.channel_count) == (22, 132), path.name
+        assert tuple(parsed.joint_names[:2]) == ("joint_Root", "Hips"), path.name
+        assert parsed.frames_per_second == pytest.approx(30.0, abs=1e-3), path.name
+        assert np.isfinite(parsed.motion).all(), path.name
 
 
 @pytest.mark.parametrize("name", sorted(EXPECTED))

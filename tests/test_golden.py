@@ -11,9 +11,12 @@ A case is ``tests/golden/<case>/`` with
   binary) and every BVH written.
 
 Texts are normalised: the scratch folder becomes ``<tmp>``, floats are
-written with 6 significant digits (so the last bits of float32 maths on
-another CPU don't matter) and ``-0`` is ``0``. ``pytest --update-golden``
-rewrites ``expected/``.
+written with 6 significant digits and ``-0`` is ``0``. Comparison is exact
+for all text and numeric for numbers: two numbers agree when they differ by
+at most ``ABSOLUTE_TOLERANCE`` + ``RELATIVE_TOLERANCE`` × their magnitude, so
+the last bits of float maths on another CPU (or other SIMD kernels) never
+fail a case, while any real change in a value still does. ``pytest
+--update-golden`` rewrites ``expected/``.
 """
 
 from __future__ import annotations
@@ -25,6 +28,7 @@ import struct
 import tomllib
 from pathlib import Path
 
+import numpy as np
 import pytest
 from click.testing import CliRunner
 
@@ -32,6 +36,12 @@ from vrz_cli.cli import cli
 
 GOLDEN = Path(__file__).resolve().parent / "golden"
 CASES = sorted(path.name for path in GOLDEN.iterdir() if (path / "case.toml").is_file())
+# 6 significant digits round to within 5e-6 relative on either side; a value
+# near a rounding boundary may land one digit apart, hence 2e-5.
+RELATIVE_TOLERANCE = 2e-5
+# Lengths are metres, angles radians, weights 0..1: 1e-6 is below anything a
+# viewer or a consumer of the asset can notice, and above float32 noise.
+ABSOLUTE_TOLERANCE = 1e-6
 _FLOAT = re.compile(r"(?<![\w.])-?(?:\d+\.\d*|\.\d+|\d+)(?:[eE][-+]?\d+)?(?![\w.])")
 
 
@@ -47,6 +57,24 @@ def _format_number(match: re.Match) -> str:
 def normalise(text: str, scratch: Path) -> str:
     text = text.replace(str(scratch), "<tmp>")
     return _FLOAT.sub(_format_number, text)
+
+
+def text_differences(actual: str, expected: str, limit: int = 5) -> list[str]:
+    """Where ``actual`` and ``expected`` differ: text exactly, numbers within the tolerances.
+
+    Returns up to ``limit`` descriptions (empty when they agree).
+    """
+    actual_parts, expected_parts = _FLOAT.split(actual), _FLOAT.split(expected)
+    actual_numbers, expected_numbers = _FLOAT.findall(actual), _FLOAT.findall(expected)
+    if actual_parts != expected_parts or len(actual_numbers) != len(expected_numbers):
+        for index, (got, want) in enumerate(zip(actual_parts, expected_parts)):
+            if got != want:
+                return [f"text differs after {len(''.join(expected_parts[:index]))} characters of text: {got[:80]!r} != {want[:80]!r}"]
+        return [f"{len(actual_parts)} text runs, expected {len(expected_parts)}"]
+    got = np.array([float(value) for value in actual_numbers])
+    want = np.array([float(value) for value in expected_numbers])
+    bad = np.flatnonzero(np.abs(got - want) > ABSOLUTE_TOLERANCE + RELATIVE_TOLERANCE * np.maximum(np.abs(got), np.abs(want)))
+    return [f"number {index}: {actual_numbers[index]} != {expected_numbers[index]}" for index in bad[:limit]]
 
 
 def _glb_json(path: Path) -> dict:
@@ -114,10 +142,20 @@ def test_golden(case, tmp_path, monkeypatch, update_golden):
     expected = {str(path.relative_to(expected_dir)): path.read_text() for path in sorted(expected_dir.rglob("*")) if path.is_file()}
     assert sorted(outputs) == sorted(expected), "the set of output files changed (pytest --update-golden regenerates)"
     for name in expected:
-        assert outputs[name] == expected[name], f"{case}/{name} differs from the golden file"
+        differences = text_differences(outputs[name], expected[name])
+        assert not differences, f"{case}/{name} differs from the golden file: " + "; ".join(differences)
 
 
 def test_golden_cases_exist():
     assert len(CASES) >= 5
     for case in CASES:
         assert (GOLDEN / case / "expected" / "session.txt").is_file(), f"{case} has no expected output"
+
+
+def test_comparison_tolerates_float_noise_only():
+    assert text_differences("n = (4.6755e-18, 0.994692)", "n = (0, 0.994692)") == []
+    assert text_differences("x = 0.1234565", "x = 0.1234564") == []
+    assert text_differences("x = 0.124", "x = 0.123")
+    assert text_differences("x = 1e-5", "x = 0")
+    assert text_differences("y = 1", "x = 1")
+    assert text_differences("x = 1, 2", "x = 1")

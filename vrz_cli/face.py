@@ -510,6 +510,7 @@ def write_face(stage, mesh_path, skel_path, face: FaceMesh):
     from pxr import Sdf, UsdSkel, Vt
 
     from .integument import write_skinned_mesh
+    from .precision import snap
 
     mesh = write_skinned_mesh(stage, mesh_path, skel_path, face, custom_data={"vrz:generatedFace": True},
                               display_color=face.display_color)
@@ -518,7 +519,7 @@ def write_face(stage, mesh_path, skel_path, face: FaceMesh):
     for name, indices, offsets in zip(face.blend_shape_names, face.blend_shape_indices, face.blend_shape_offsets):
         shape_path = Sdf.Path(mesh_path).AppendChild(name)
         shape = UsdSkel.BlendShape.Define(stage, shape_path)
-        shape.CreateOffsetsAttr(Vt.Vec3fArray.FromNumpy(np.ascontiguousarray(offsets, dtype=np.float32)))
+        shape.CreateOffsetsAttr(Vt.Vec3fArray.FromNumpy(snap(offsets)))
         shape.CreatePointIndicesAttr(Vt.IntArray.FromNumpy(np.ascontiguousarray(indices, dtype=np.int32)))
         targets.append(shape_path)
     binding.CreateBlendShapesAttr(Vt.TokenArray(list(face.blend_shape_names)))

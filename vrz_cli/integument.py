@@ -35,6 +35,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import BadDataError
+from .precision import snap
 
 LOD_VARIANT_SET = "lod"
 MATERIAL_SUBSET_FAMILY = "materialBind"
@@ -151,7 +152,7 @@ def write_skinned_mesh(stage, mesh_path, skel_path, mesh, *, custom_data=None, d
     from pxr import Gf, Sdf, UsdGeom, UsdSkel, Vt
 
     usd_mesh = UsdGeom.Mesh.Define(stage, mesh_path)
-    points = np.ascontiguousarray(mesh.points, dtype=np.float32)
+    points = snap(mesh.points)
     triangles = np.ascontiguousarray(mesh.triangles, dtype=np.int32)
     usd_mesh.CreatePointsAttr(Vt.Vec3fArray.FromNumpy(points))
     usd_mesh.CreateFaceVertexCountsAttr(Vt.IntArray.FromNumpy(np.full(len(triangles), 3, dtype=np.int32)))
@@ -161,7 +162,7 @@ def write_skinned_mesh(stage, mesh_path, skel_path, mesh, *, custom_data=None, d
     extent = np.stack((points.min(axis=0), points.max(axis=0))) if len(points) else np.zeros((2, 3), np.float32)
     usd_mesh.CreateExtentAttr(Vt.Vec3fArray.FromNumpy(np.ascontiguousarray(extent, dtype=np.float32)))
     if mesh.normals is not None:
-        usd_mesh.CreateNormalsAttr(Vt.Vec3fArray.FromNumpy(np.ascontiguousarray(mesh.normals, dtype=np.float32)))
+        usd_mesh.CreateNormalsAttr(Vt.Vec3fArray.FromNumpy(snap(mesh.normals)))
         usd_mesh.SetNormalsInterpolation(UsdGeom.Tokens.vertex)
     primvars = UsdGeom.PrimvarsAPI(usd_mesh)
     if getattr(mesh, "uvs", None) is not None:
@@ -658,14 +659,14 @@ def write_character_mesh(stage, mesh_path, skel_path, mesh: SkinnedMesh, *, mate
 def _write_blend_shapes(stage, mesh_prim, mesh: SkinnedMesh) -> None:
     from pxr import Sdf, UsdSkel, Vt
 
-    offsets = np.asarray(mesh.blend_shape_offsets, dtype=np.float64)
+    offsets = snap(mesh.blend_shape_offsets, dtype=np.float64)
     vertex_count = len(mesh.points)
     if offsets.shape != (mesh.blend_shape_count, vertex_count, 3):
         raise BadDataError(f"blend-shape offsets have shape {offsets.shape!r}, expected ({mesh.blend_shape_count}, {vertex_count}, 3)",
                            where=str(mesh_prim.GetPath()))
     normal_offsets = None
     if mesh.blend_shape_normal_offsets is not None:
-        normal_offsets = np.asarray(mesh.blend_shape_normal_offsets, dtype=np.float64)
+        normal_offsets = snap(mesh.blend_shape_normal_offsets, dtype=np.float64)
     paths = []
     for shape_index, token in enumerate(mesh.blend_shape_names):
         shape = UsdSkel.BlendShape.Define(stage, mesh_prim.GetPath().AppendChild(token))
@@ -675,9 +676,9 @@ def _write_blend_shapes(stage, mesh_prim, mesh: SkinnedMesh) -> None:
         # Sparse storage pays once a shape leaves most points where they are.
         point_indices = np.flatnonzero(moving) if np.count_nonzero(moving) < vertex_count else None
         rows = slice(None) if point_indices is None else point_indices
-        shape.CreateOffsetsAttr(Vt.Vec3fArray.FromNumpy(np.ascontiguousarray(offsets[shape_index][rows], dtype=np.float32)))
+        shape.CreateOffsetsAttr(Vt.Vec3fArray.FromNumpy(snap(offsets[shape_index][rows])))
         if normal_offsets is not None:
-            shape.CreateNormalOffsetsAttr(Vt.Vec3fArray.FromNumpy(np.ascontiguousarray(normal_offsets[shape_index][rows], dtype=np.float32)))
+            shape.CreateNormalOffsetsAttr(Vt.Vec3fArray.FromNumpy(snap(normal_offsets[shape_index][rows])))
         if point_indices is not None:
             shape.CreatePointIndicesAttr(Vt.IntArray.FromNumpy(point_indices.astype(np.int32)))
         paths.append(shape.GetPath())
