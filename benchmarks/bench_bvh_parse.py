@@ -58,7 +58,7 @@ def best_of(function: Callable[[], object], repeat: int, budget_seconds: float) 
 
 
 def vrz_cases(path: Path) -> dict[str, Callable[[], object]]:
-    from vrz_cli.bvh import format_bvh, local_transforms, read_bvh
+    from vrz_cli.io.bvh import format_bvh, local_transforms, read_bvh
 
     parsed = read_bvh(path)
     translations, rotations = local_transforms(parsed)
@@ -132,7 +132,7 @@ def synthesise(source: Path, factor: int, directory: Path) -> Path:
     header, rows = raw[:header_end], raw[header_end:]
     if not rows.endswith(b"\n"):
         rows += b"\n"
-    from vrz_cli.bvh import read_bvh
+    from vrz_cli.io.bvh import read_bvh
 
     frames = read_bvh(source).frame_count
     start = header.index(b"Frames:")
@@ -150,7 +150,7 @@ def scaling_child(path: str, repeat: int) -> None:
     """Run inside a fresh interpreter: time, tracemalloc peak and max RSS for one file."""
     import resource
 
-    from vrz_cli.bvh import read_bvh
+    from vrz_cli.io.bvh import read_bvh
 
     timing = best_of(lambda: read_bvh(path), repeat, budget_seconds=30.0)
     tracemalloc.start()

@@ -124,7 +124,7 @@ def bench_lods(repeat: int) -> list[dict]:
 
     import vrz_cli  # noqa: F401
     from vrz_cli.import_character import _lod_mesh, read_character
-    from vrz_cli.lod import hausdorff_distance
+    from vrz_cli.core.lod import hausdorff_distance
 
     logging.getLogger("vrz_cli").setLevel(logging.ERROR)
     rows = []

@@ -1,4 +1,4 @@
-"""Benchmark of the IK solvers in :mod:`vrz_cli.ik`.
+"""Benchmark of the IK solvers in :mod:`vrz_cli.core.ik`.
 
 For a 7-DOF arm (3-DOF shoulder, 1-DOF elbow, 3-DOF wrist; end effector at
 the wrist) and a 20-joint chain (20 ball joints, 60 DOFs) it measures, per
@@ -27,7 +27,8 @@ from pathlib import Path
 
 import numpy as np
 
-from vrz_cli import ik, quat
+from vrz_cli.core import ik
+from vrz_cli.core import quat
 from machine import machine_details  # noqa: E402  (benchmarks/machine.py)
 
 TOLERANCE = 1e-4

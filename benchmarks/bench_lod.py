@@ -9,7 +9,7 @@ Measures, best of ``--repeat`` wall-clock runs (``time.perf_counter``):
 1. synthetic spheres of 81,920 and 327,680 triangles carrying everything a
    character mesh carries (normals, UVs, 4 joint influences over 20 joints,
    8 dense blend shapes), decimated to 50 %, 25 % and 10 % by
-   :func:`vrz_cli.lod.build_lod`: the decimation alone
+   :func:`vrz_cli.core.lod.build_lod`: the decimation alone
    (``fast_simplification``), the location of the new vertices and the
    transfer of every attribute, and the total, each also per 100k triangles;
 2. the real avatar body ``H_DDS_HighRes`` of Asian_F_1_Casual.glb (41,792
@@ -34,8 +34,10 @@ REPO = Path(__file__).resolve().parent.parent
 DATA = REPO.parent / "shared" / "data" / "gltf"
 sys.path.insert(0, str(REPO))
 
-from vrz_cli import lod, meshopt, skinning  # noqa: E402
-from vrz_cli.gltf import accessor_array, read_gltf  # noqa: E402
+from vrz_cli.core import lod
+from vrz_cli.io.gltf import meshopt
+from vrz_cli.core import skinning # noqa: E402
+from vrz_cli.io.gltf.codec import accessor_array, read_gltf  # noqa: E402
 from machine import machine_details  # noqa: E402  (benchmarks/machine.py)
 
 RATIOS = (0.5, 0.25, 0.1)

@@ -34,9 +34,9 @@ def main() -> None:
     import vrz_cli  # noqa: F401
     from vrz_cli.export_bvh import find_skeleton_prim
     from vrz_cli.import_bvh import ImportBvhOptions, import_bvh
-    from vrz_cli.reference import ReferenceOptions, write_reference_skeleton
-    from vrz_cli.retarget_step import RetargetOptions, retarget
-    from vrz_cli.stage import Asset
+    from vrz_cli.hanim.reference import ReferenceOptions, write_reference_skeleton
+    from vrz_cli.retarget import RetargetOptions, retarget
+    from vrz_cli.usd.stage import Asset
 
     with tempfile.TemporaryDirectory() as folder:
         scratch = Path(folder)

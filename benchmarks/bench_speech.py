@@ -8,7 +8,7 @@ per sentence). Stages, in milliseconds per sentence:
 * ``synthesis``: the engine call (eSpeak: load, ``espeak_Synth``, unload;
   Festival: the request round trip, wave file read included);
 * ``phones``: the phone timeline (eSpeak: events to phones and the stop-closure
-  correction) and the :class:`~vrz_cli.tts.Utterance`;
+  correction) and the :class:`~vrz_cli.speech.tts.Utterance`;
 * ``visemes``: viseme segments, Cohen–Massaro curves at 60 fps and ARKit
   target curves.
 
@@ -30,7 +30,11 @@ import time
 
 import numpy as np
 
-from vrz_cli import coarticulation, tts, tts_espeak, tts_festival, visemes
+from vrz_cli.speech import coarticulation
+from vrz_cli.speech import tts
+from vrz_cli.speech import espeak as tts_espeak
+from vrz_cli.speech import festival as tts_festival
+from vrz_cli.speech import visemes
 
 WORDS = (
     "the a people time year way day man thing woman life child world school state family student group country"

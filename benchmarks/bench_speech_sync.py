@@ -9,7 +9,7 @@ its warm loopback server. Stages, in milliseconds per sentence:
 * ``synthesis``: the engine call (eSpeak: load, ``espeak_Synth``, unload;
   Festival: the request round trip, wave file read included);
 * ``phones``: the phone timeline (eSpeak: events to phones and the
-  stop-closure correction) and the :class:`~vrz_cli.tts.Utterance`;
+  stop-closure correction) and the :class:`~vrz_cli.speech.tts.Utterance`;
 * ``curves``: Cohen–Massaro viseme curves (with the visual lead's pre-roll)
   at the asset's 120 fps and the head's blend-shape weights;
 * ``layer``: the speech layer written in place on the open asset (cleared,
@@ -50,11 +50,14 @@ sys.path.insert(0, str(BENCHMARKS))
 
 from bench_speech import parse_arguments, sentences_for  # noqa: E402  (benchmarks/bench_speech.py)
 from machine import machine_details  # noqa: E402  (benchmarks/machine.py)
-from vrz_cli import tts, tts_espeak, tts_festival, visemes  # noqa: E402
+from vrz_cli.speech import tts
+from vrz_cli.speech import espeak as tts_espeak
+from vrz_cli.speech import festival as tts_festival
+from vrz_cli.speech import visemes # noqa: E402
 from vrz_cli.export_gltf import ExportGltfOptions, export_gltf  # noqa: E402
 from vrz_cli.import_bvh import ImportBvhOptions, import_bvh  # noqa: E402
 from vrz_cli.speech_sync import SpeechSyncOptions, speech_sync, write_speech  # noqa: E402
-from vrz_cli.stage import Asset  # noqa: E402
+from vrz_cli.usd.stage import Asset  # noqa: E402
 
 ENGINES = ("espeak", "festival-server")
 STAGES = ("synthesis", "phones", "curves", "layer", "glb")

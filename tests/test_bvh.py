@@ -1,4 +1,4 @@
-"""Tests for the BVH codec (vrz_cli.bvh) on real CMU/peer files and hand-written cases."""
+"""Tests for the BVH codec (vrz_cli.io.bvh) on real CMU/peer files and hand-written cases."""
 
 from __future__ import annotations
 
@@ -14,8 +14,8 @@ from conftest import BVH_DIR
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from vrz_cli import bvh
-from vrz_cli.bvh import (
+from vrz_cli.io import bvh
+from vrz_cli.io.bvh import (
     BvhEndSite,
     BvhFile,
     format_bvh,
@@ -27,7 +27,7 @@ from vrz_cli.bvh import (
     write_bvh,
 )
 from vrz_cli.errors import ParseError, UsageError
-from vrz_cli.skeleton import Skeleton, forward_kinematics
+from vrz_cli.core.skeleton import Skeleton, forward_kinematics
 
 
 CMU_MB = {"ZYX": 31}
@@ -61,7 +61,7 @@ def rotation_orders(bvh_file: BvhFile) -> dict[str, int]:
     return counts
 
 
-# -- independent rotation helpers (deliberately not vrz_cli.quat) ------------
+# -- independent rotation helpers (deliberately not vrz_cli.core.quat) ------------
 
 
 def axis_matrix(axis: str, degrees: float) -> np.ndarray:
@@ -574,7 +574,7 @@ def test_frame_count_mismatch_strict_and_lenient(caplog):
     with pytest.raises(ParseError, match="only 3") as caught:
         parse_bvh(fewer)
     assert where(caught.value)[1] == SMALL_FRAMES_LINE
-    with caplog.at_level(logging.WARNING, logger="vrz_cli.bvh"):
+    with caplog.at_level(logging.WARNING, logger="vrz_cli.io.bvh"):
         parsed = parse_bvh(fewer, lenient=True)
     assert parsed.frame_count == 3
     assert "Frames: 5" in caplog.text
@@ -584,7 +584,7 @@ def test_frame_count_mismatch_strict_and_lenient(caplog):
         parse_bvh(more)
     assert where(caught.value)[1] == SMALL_FIRST_ROW_LINE + 2
     caplog.clear()
-    with caplog.at_level(logging.WARNING, logger="vrz_cli.bvh"):
+    with caplog.at_level(logging.WARNING, logger="vrz_cli.io.bvh"):
         parsed = parse_bvh(more, lenient=True)
     np.testing.assert_array_equal(parsed.motion, parse_bvh(SMALL).motion[:2])
     assert "ignored" in caplog.text
@@ -595,7 +595,7 @@ def test_truncated_last_row_strict_and_lenient(caplog):
     with pytest.raises(ParseError, match="has 8 values, expected 9") as caught:
         parse_bvh(truncated)
     assert where(caught.value)[1] == SMALL_FIRST_ROW_LINE + 2
-    with caplog.at_level(logging.WARNING, logger="vrz_cli.bvh"):
+    with caplog.at_level(logging.WARNING, logger="vrz_cli.io.bvh"):
         parsed = parse_bvh(truncated, lenient=True)
     np.testing.assert_array_equal(parsed.motion, parse_bvh(SMALL).motion[:2])
     assert "incomplete last frame row" in caplog.text
@@ -717,7 +717,7 @@ def test_format_rejects_bad_input():
 def test_unexpressible_rotation_is_reported(caplog):
     names, parents, offsets = ("A",), np.array([-1]), np.zeros((1, 3))
     rotations = np.array([[[0.0, 0.0, math.sin(0.5), math.cos(0.5)]]])
-    with caplog.at_level(logging.WARNING, logger="vrz_cli.bvh"):
+    with caplog.at_level(logging.WARNING, logger="vrz_cli.io.bvh"):
         text = format_bvh(names, parents, offsets, (("Xrotation",),), [], np.zeros((1, 1, 3)), rotations, 0.1)
     assert "cannot express" in caplog.text
     assert parse_bvh(text).channel_count == 1

@@ -17,7 +17,7 @@ from conftest import BVH_DIR
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from vrz_cli.bvh import MAX_JOINTS, BvhFile, local_transforms, parse_bvh
+from vrz_cli.io.bvh import MAX_JOINTS, BvhFile, local_transforms, parse_bvh
 from vrz_cli.errors import ParseError
 
 

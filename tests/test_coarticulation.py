@@ -10,8 +10,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from vrz_cli import coarticulation as co
-from vrz_cli import tts, visemes
+from vrz_cli.speech import coarticulation as co
+from vrz_cli.speech import tts
+from vrz_cli.speech import visemes
 from vrz_cli.errors import UsageError
 
 BILABIAL_TEXT = "Bob made a big map of Memphis, maybe by the pub. Pam's puppy bumped a blimp."

@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 
 from support.gltf_tools import ToolUnavailable, assert_valid_glb, tinygltf_executable, tinygltf_load
 from vrz_cli.errors import BadDataError, ParseError, UsageError, ValidationError
-from vrz_cli.gltf import (
+from vrz_cli.io.gltf.codec import (
     ARRAY_BUFFER,
     ELEMENT_ARRAY_BUFFER,
     GltfBuilder,
@@ -26,7 +26,7 @@ from vrz_cli.gltf import (
     read_glb,
     read_gltf,
 )
-from vrz_cli.gltf_validator import ValidatorUnavailableError, find_validator_package, validate_gltf
+from vrz_cli.io.gltf.validator import ValidatorUnavailableError, find_validator_package, validate_gltf
 
 DATA_ROOT = Path(os.environ.get("VRZ_TEST_DATA", "/work/shared/data")) / "gltf"
 KHRONOS = DATA_ROOT / "khronos"

@@ -17,13 +17,13 @@ from hypothesis.extra.numpy import arrays
 from conftest import BVH_DIR
 from support.gltf_tools import assert_valid_glb
 from vrz_cli import graph_steps as gs
-from vrz_cli import motion_graph as mg
-from vrz_cli import quat
+from vrz_cli.graph import motion_graph as mg
+from vrz_cli.core import quat
 from vrz_cli.cli import cli
 from vrz_cli.errors import UsageError
 from vrz_cli.import_bvh import ImportBvhOptions, import_bvh
-from vrz_cli.stage import Asset
-from vrz_cli.usdskel import read_animation
+from vrz_cli.usd.stage import Asset
+from vrz_cli.usd.skel import read_animation
 
 WALKS = ("16_23", "16_27", "16_34")
 

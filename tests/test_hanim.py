@@ -13,9 +13,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from vrz_cli import hanim, hanim_data
+from vrz_cli.hanim import names as hanim
+from vrz_cli.hanim import tables as hanim_data
 from vrz_cli.errors import BadDataError, UsageError
-from vrz_cli.skeleton import forward_kinematics
+from vrz_cli.core.skeleton import forward_kinematics
 
 REPO = Path(__file__).resolve().parents[1]
 REFERENCE = REPO.parent / "shared" / "reference"
@@ -267,7 +268,7 @@ def test_generated_data_matches_the_reference_tables():
     spec = importlib.util.spec_from_file_location("gen_hanim_tables", REPO / "tools" / "gen_hanim_tables.py")
     generator = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(generator)
-    shipped = (REPO / "vrz_cli" / "hanim_data.py").read_text(encoding="utf-8")
+    shipped = (REPO / "vrz_cli" / "hanim" / "tables.py").read_text(encoding="utf-8")
     assert generator.generate(source) == shipped
 
 

@@ -10,9 +10,12 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from vrz_cli import bvh, hanim, ik, quat
+from vrz_cli.io import bvh
+from vrz_cli.hanim import names as hanim
+from vrz_cli.core import ik
+from vrz_cli.core import quat
 from vrz_cli.errors import BadDataError, UsageError
-from vrz_cli.skeleton import Skeleton, forward_kinematics
+from vrz_cli.core.skeleton import Skeleton, forward_kinematics
 
 BVH_DIR = Path(__file__).resolve().parents[1].parent / "shared" / "data" / "bvh"
 

@@ -10,12 +10,12 @@ import pytest
 import vrz_cli  # noqa: F401
 from conftest import BVH_DIR, all_bvh_files
 from support.gltf_tools import assert_valid_glb
-from vrz_cli import bvh
+from vrz_cli.io import bvh
 from vrz_cli.errors import BadDataError, UsageError
 from vrz_cli.export_bvh import export_bvh
 from vrz_cli.export_gltf import ExportGltfOptions, export_gltf
 from vrz_cli.import_bvh import ImportBvhOptions, add_bvh_clip, import_bvh
-from vrz_cli.skeleton import forward_kinematics
+from vrz_cli.core.skeleton import forward_kinematics
 from vrz_cli.validate import validate_path
 
 BVH_FILES = all_bvh_files()
@@ -159,7 +159,7 @@ def test_cmu_unit_is_detected_and_logged(tmp_path, caplog):
     assert UsdGeom.GetStageMetersPerUnit(stage) == 1.0
     assert stage.GetRootLayer().pseudoRoot.HasInfo("upAxis")
     skel = stage.GetPrimAtPath(f"{stage.GetDefaultPrim().GetPath()}/Skeleton")
-    from vrz_cli.usdskel import read_skeleton
+    from vrz_cli.usd.skel import read_skeleton
 
     height = read_skeleton(skel).height()
     assert 1.3 < height < 2.0, f"a CMU subject in metres should be human sized, got {height}"
@@ -169,7 +169,7 @@ def test_cmu_unit_is_detected_and_logged(tmp_path, caplog):
 def test_units_and_scale_options(tmp_path):
     from pxr import Usd
 
-    from vrz_cli.usdskel import read_skeleton
+    from vrz_cli.usd.skel import read_skeleton
 
     centimetres = import_bvh(BVH_DIR / "35_17.bvh", tmp_path / "cm", ImportBvhOptions(units="cm", skin=None))
     scaled = import_bvh(BVH_DIR / "35_17.bvh", tmp_path / "scale", ImportBvhOptions(scale=0.01, skin=None))
@@ -186,7 +186,7 @@ def test_z_up_conversion_rotates_the_motion(tmp_path):
     from pxr import Usd, UsdGeom
 
     from vrz_cli.export_bvh import animation_in_skeleton_order
-    from vrz_cli.usdskel import read_animation, read_skeleton
+    from vrz_cli.usd.skel import read_animation, read_skeleton
 
     def world(result):
         stage = Usd.Stage.Open(str(result.asset_path))

@@ -27,14 +27,14 @@ from support.gltf_tools import assert_valid_glb
 from vrz_cli.cli import cli
 from vrz_cli.errors import BadDataError, UsageError, VrzError
 from vrz_cli.export_gltf import ExportGltfOptions, export_gltf
-from vrz_cli.gltf import GltfBuilder, accessor_array, encode_glb, read_glb, read_gltf
+from vrz_cli.io.gltf.codec import GltfBuilder, accessor_array, encode_glb, read_glb, read_gltf
 from vrz_cli.import_character import ImportCharacterOptions, import_character, read_character
-from vrz_cli.integument import gltf_to_st_transform, read_skinned_mesh, st_to_gltf_transform
-from vrz_cli.meshopt import decode_meshopt_document
-from vrz_cli.skeleton import local_to_world_matrices, trs_matrices
-from vrz_cli.skinning import apply_blend_shapes, skin_points, skinning_matrices
-from vrz_cli.textures import read_image
-from vrz_cli.usdskel import decompose_matrices
+from vrz_cli.usd.integument import gltf_to_st_transform, read_skinned_mesh, st_to_gltf_transform
+from vrz_cli.io.gltf.meshopt import decode_meshopt_document
+from vrz_cli.core.skeleton import local_to_world_matrices, trs_matrices
+from vrz_cli.core.skinning import apply_blend_shapes, skin_points, skinning_matrices
+from vrz_cli.io.textures import read_image
+from vrz_cli.usd.skel import decompose_matrices
 from vrz_cli.validate import validate_path
 
 GLTF_DIR = SHARED_DATA / "gltf"
@@ -176,13 +176,13 @@ class GltfReference:
 
 
 # ---------------------------------------------------------------------------
-# The asset side, with vrz_cli.skinning
+# The asset side, with vrz_cli.core.skinning
 
 
 def asset_state(asset_path):
     from pxr import Usd, UsdGeom, UsdSkel
 
-    from vrz_cli.usdskel import _column_matrices
+    from vrz_cli.usd.skel import _column_matrices
 
     stage = Usd.Stage.Open(str(Path(asset_path) / f"{Path(asset_path).name}.usda"))
     root = stage.GetDefaultPrim().GetPath()

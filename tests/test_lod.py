@@ -10,7 +10,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from vrz_cli import lod
+from vrz_cli.core import lod
 from vrz_cli.errors import BadDataError, UsageError
 
 DATA_ROOT = Path(os.environ.get("VRZ_TEST_DATA", "/work/shared/data")) / "gltf"
@@ -276,8 +276,9 @@ def test_hausdorff_distance_of_known_offsets():
 
 
 def test_avatar_body_lod_keeps_shape_weights_and_blend_shapes():
-    from vrz_cli import meshopt, skinning
-    from vrz_cli.gltf import accessor_array, read_gltf
+    from vrz_cli.io.gltf import meshopt
+    from vrz_cli.core import skinning
+    from vrz_cli.io.gltf.codec import accessor_array, read_gltf
 
     path = DATA_ROOT / "valid" / "Asian_F_1_Casual.glb"
     doc = meshopt.decode_meshopt_document(read_gltf(path))

@@ -1,4 +1,4 @@
-"""Tests of the generated mannequin (vrz_cli.mannequin).
+"""Tests of the generated mannequin (vrz_cli.core.mannequin).
 
 The CMU skeleton comes from the HIERARCHY block of a real BVH file, read by a
 small parser local to this file so the test does not depend on the BVH
@@ -16,10 +16,10 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from vrz_cli import quat
+from vrz_cli.core import quat
 from vrz_cli.errors import BadDataError, UsageError
-from vrz_cli.mannequin import SKIN_MODES, MannequinMesh, atlas_uvs, build_mannequin
-from vrz_cli.skeleton import Skeleton, forward_kinematics
+from vrz_cli.core.mannequin import SKIN_MODES, MannequinMesh, atlas_uvs, build_mannequin
+from vrz_cli.core.skeleton import Skeleton, forward_kinematics
 
 CMU_BVH = Path("/work/shared/data/bvh/35_17.bvh")
 

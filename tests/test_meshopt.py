@@ -25,9 +25,9 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from vrz_cli import meshopt
+from vrz_cli.io.gltf import meshopt
 from vrz_cli.errors import ParseError
-from vrz_cli.gltf import GltfDocument, accessor_array, read_gltf
+from vrz_cli.io.gltf.codec import GltfDocument, accessor_array, read_gltf
 
 DATA_ROOT = Path(os.environ.get("VRZ_TEST_DATA", "/work/shared/data")) / "gltf"
 AVATAR = DATA_ROOT / "valid" / "Asian_F_1_Casual.glb"
@@ -456,7 +456,8 @@ def test_quantized_avatar_needs_its_inverse_bind_matrices(decoded):
     the ground: an importer that ignored the inverse bind matrices would get a
     2 m tall figure centred on the origin.
     """
-    from vrz_cli import skeleton, skinning
+    from vrz_cli.core import skeleton
+    from vrz_cli.core import skinning
 
     document = decoded.json
     parents = [-1] * len(document["nodes"])

@@ -11,11 +11,11 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from vrz_cli import motion_graph as mg
-from vrz_cli import motion_graph_search as search
-from vrz_cli import quat
+from vrz_cli.graph import motion_graph as mg
+from vrz_cli.graph import search
+from vrz_cli.core import quat
 from vrz_cli.errors import BadDataError, UsageError
-from vrz_cli.skeleton import forward_kinematics
+from vrz_cli.core.skeleton import forward_kinematics
 
 BVH = Path(__file__).resolve().parent.parent.parent / "shared" / "data" / "bvh"
 SUBJECT_16 = ("16_23", "16_27", "16_34")

@@ -7,8 +7,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from vrz_cli import quat
-from vrz_cli.skeleton import Skeleton, forward_kinematics, local_to_world_matrices, trs_matrices
+from vrz_cli.core import quat
+from vrz_cli.core.skeleton import Skeleton, forward_kinematics, local_to_world_matrices, trs_matrices
 
 ORDERS = ["XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"]
 angles = arrays(np.float64, (3,), elements=st.floats(-np.pi, np.pi, allow_nan=False))

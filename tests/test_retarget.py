@@ -14,11 +14,11 @@ from vrz_cli.cli import cli
 from vrz_cli.errors import BadDataError, UsageError
 from vrz_cli.export_bvh import animation_in_skeleton_order, find_clip, find_skeleton_prim
 from vrz_cli.import_bvh import ImportBvhOptions, import_bvh
-from vrz_cli.reference import ReferenceOptions, write_reference_skeleton
-from vrz_cli.retarget_step import RetargetOptions, retarget
-from vrz_cli.skeleton import forward_kinematics
-from vrz_cli.stage import Asset
-from vrz_cli.usdskel import read_animation, read_skeleton
+from vrz_cli.hanim.reference import ReferenceOptions, write_reference_skeleton
+from vrz_cli.retarget import RetargetOptions, retarget
+from vrz_cli.core.skeleton import forward_kinematics
+from vrz_cli.usd.stage import Asset
+from vrz_cli.usd.skel import read_animation, read_skeleton
 
 WALKS = ["35_01_first210.bvh", "cmu16/16_23.bvh", "cmu16/16_27.bvh", "cmu16/16_34.bvh"]
 
@@ -173,7 +173,7 @@ def test_cesium_man_with_the_shipped_naming_map(assets, tmp_path):
 def test_bad_sources_and_targets(assets, tmp_path):
     from pxr import Sdf, Usd, UsdSkel
 
-    from vrz_cli.stage import StageSettings
+    from vrz_cli.usd.stage import StageSettings
 
     with Asset.create(tmp_path / "bare", StageSettings()):
         pass

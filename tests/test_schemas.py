@@ -8,8 +8,8 @@ import subprocess
 import sys
 
 import vrz_cli
-from vrz_cli import schemagen
-from vrz_cli.schemas import API_SCHEMAS, TYPED_SCHEMAS, missing_schema_types, schema_plugin_dir
+from vrz_cli.usd import schemagen
+from vrz_cli.usd.schemas import API_SCHEMAS, TYPED_SCHEMAS, missing_schema_types, schema_plugin_dir
 
 
 def test_generated_files_agree_with_schema_source():

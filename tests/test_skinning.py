@@ -11,9 +11,11 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from vrz_cli import quat, skeleton, skinning
+from vrz_cli.core import quat
+from vrz_cli.core import skeleton
+from vrz_cli.core import skinning
 from vrz_cli.errors import BadDataError
-from vrz_cli.gltf import accessor_array, read_gltf
+from vrz_cli.io.gltf.codec import accessor_array, read_gltf
 
 DATA_ROOT = Path(os.environ.get("VRZ_TEST_DATA", "/work/shared/data")) / "gltf"
 SLOW_MACHINE = settings(deadline=None, max_examples=40, suppress_health_check=[HealthCheck.too_slow])
@@ -346,7 +348,7 @@ def test_normalize_influences_merges_sorts_cuts_and_renormalises(caplog):
     weights_0 = np.array([[0.1, 0.4, 0.0, 0.2], [0.25, 0.25, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0]])
     joints_1 = np.array([[7, 8, 0, 0], [6, 0, 0, 0], [0, 0, 0, 0]])
     weights_1 = np.array([[0.2, 0.05, 0.0, 0.0], [0.5, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0]])
-    with caplog.at_level(logging.WARNING, logger="vrz_cli.skinning"):
+    with caplog.at_level(logging.WARNING, logger="vrz_cli.core.skinning"):
         indices, weights = skinning.normalize_influences([joints_0, joints_1], [weights_0, weights_1], max_influences=3)
     assert indices.dtype == np.int32 and weights.dtype == np.float32 and indices.shape == (3, 3)
     # Row 0: 1 (0.4), then 0 and 7 tie at 0.2 (lower joint first), 3 and 8 dropped.
@@ -403,7 +405,7 @@ def test_cesium_man_weights_are_renormalised(caplog):
     doc = read_gltf(DATA_ROOT / "khronos" / "CesiumMan.glb")
     attributes = doc.json["meshes"][0]["primitives"][0]["attributes"]
     raw_weights = accessor_array(doc, attributes["WEIGHTS_0"]).astype(np.float64)
-    with caplog.at_level(logging.WARNING, logger="vrz_cli.skinning"):
+    with caplog.at_level(logging.WARNING, logger="vrz_cli.core.skinning"):
         indices, weights = skinning.normalize_influences(accessor_array(doc, attributes["JOINTS_0"]), raw_weights)
     off = int(np.count_nonzero(np.abs(raw_weights.sum(axis=1) - 1.0) > skinning.WEIGHT_SUM_TOLERANCE))
     assert off > 0 and f"{off} of {len(raw_weights)} vertices" in caplog.text

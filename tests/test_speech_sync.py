@@ -18,12 +18,16 @@ from click.testing import CliRunner
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from vrz_cli import face, tts, tts_espeak, tts_festival, visemes
+from vrz_cli.speech import face
+from vrz_cli.speech import tts
+from vrz_cli.speech import espeak as tts_espeak
+from vrz_cli.speech import festival as tts_festival
+from vrz_cli.speech import visemes
 from vrz_cli.cli import cli
-from vrz_cli.coarticulation import CoarticulationOptions
+from vrz_cli.speech.coarticulation import CoarticulationOptions
 from vrz_cli.errors import UsageError
 from vrz_cli.import_bvh import ImportBvhOptions, import_bvh
-from vrz_cli.reference import ReferenceOptions, write_reference_skeleton
+from vrz_cli.hanim.reference import ReferenceOptions, write_reference_skeleton
 from vrz_cli.speech_sync import SpeechSyncOptions, speech_sync
 
 REPO = Path(__file__).resolve().parent.parent
@@ -355,9 +359,9 @@ def make_arkit_face(folder: Path, reference_asset: Path, shapes=ARKIT_SHAPES, de
     """A copy of the reference skeleton with an integument head that has ``shapes`` (ARKit-style by default)."""
     from pxr import Sdf, UsdSkel, Vt
 
-    from vrz_cli.integument import SkinnedMesh, write_skinned_mesh
-    from vrz_cli.stage import Asset
-    from vrz_cli.usdskel import read_skeleton
+    from vrz_cli.usd.integument import SkinnedMesh, write_skinned_mesh
+    from vrz_cli.usd.stage import Asset
+    from vrz_cli.usd.skel import read_skeleton
 
     shutil.copytree(reference_asset, folder)
     (folder / f"{reference_asset.name}.usda").rename(folder / f"{folder.name}.usda")
@@ -715,7 +719,7 @@ def glb_json(path: Path) -> dict:
 
 
 def test_the_glb_animates_the_face_morph_targets(spoken, tmp_path):
-    from vrz_cli.gltf import accessor_array, read_gltf
+    from vrz_cli.io.gltf.codec import accessor_array, read_gltf
 
     glb = tmp_path / "said.glb"
     result = run("export-gltf", spoken["espeak"].folder, "-o", glb)
@@ -744,7 +748,7 @@ def test_the_glb_animates_the_face_morph_targets(spoken, tmp_path):
 
 
 def test_demo_makes_the_mannequin_speak(tmp_path):
-    from vrz_cli.gltf import read_gltf
+    from vrz_cli.io.gltf.codec import read_gltf
 
     result = run("demo", "-o", tmp_path / "demo")
     assert result.exit_code == 0, result.stderr
@@ -768,9 +772,9 @@ def test_glb_export_writes_the_wav_beside_with_its_start_offset(tmp_path):
     import struct
 
     from vrz_cli.export_gltf import ExportGltfOptions, export_gltf
-    from vrz_cli.reference import ReferenceOptions, write_reference_skeleton
+    from vrz_cli.hanim.reference import ReferenceOptions, write_reference_skeleton
     from vrz_cli.speech_sync import SpeechSyncOptions, speech_sync
-    from vrz_cli.tts import read_wav
+    from vrz_cli.speech.tts import read_wav
 
     person = write_reference_skeleton(tmp_path / "person", ReferenceOptions(loa=1, skin=None)).asset_path.parent
     result = speech_sync(person, tmp_path / "says", SpeechSyncOptions(text="Bob met a friend.", add_face=True))

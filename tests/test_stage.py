@@ -9,7 +9,7 @@ import pytest
 
 import vrz_cli  # noqa: F401  (registers the schemas)
 from vrz_cli.errors import BadDataError, LayerPermissionError, UsageError
-from vrz_cli.stage import ENTITIES, Asset, StageSettings
+from vrz_cli.usd.stage import ENTITIES, Asset, StageSettings
 
 
 def _new_asset(tmp_path: Path, name: str = "hero", **settings) -> Path:
@@ -111,7 +111,7 @@ def test_failed_step_leaves_previous_layer(tmp_path):
 
 def test_atomic_write_survives_injected_failure(tmp_path, monkeypatch):
     """A crash between writing the temporary file and the rename keeps the old layer."""
-    import vrz_cli.stage as stage_module
+    import vrz_cli.usd.stage as stage_module
 
     root = _new_asset(tmp_path)
     asset = Asset.open(root)

@@ -12,9 +12,9 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from vrz_cli import textures
+from vrz_cli.io import textures
 from vrz_cli.errors import BadDataError, UsageError
-from vrz_cli.gltf import GltfDocument, read_gltf
+from vrz_cli.io.gltf.codec import GltfDocument, read_gltf
 
 DATA_ROOT = Path(os.environ.get("VRZ_TEST_DATA", "/work/shared/data")) / "gltf"
 

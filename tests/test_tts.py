@@ -16,7 +16,11 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from vrz_cli import align, tts, tts_espeak, tts_festival, visemes
+from vrz_cli.speech import align
+from vrz_cli.speech import tts
+from vrz_cli.speech import espeak as tts_espeak
+from vrz_cli.speech import festival as tts_festival
+from vrz_cli.speech import visemes
 from vrz_cli.errors import BadDataError, ExternalToolError, UsageError
 
 # Pangrams plus sentences for the sounds pangrams miss (affricates, r-coloured and

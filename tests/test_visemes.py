@@ -12,7 +12,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from vrz_cli import visemes
+from vrz_cli.speech import visemes
 from vrz_cli.errors import BadDataError, UsageError
 
 REPO = Path(__file__).resolve().parent.parent

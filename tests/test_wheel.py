@@ -26,7 +26,7 @@ def wheel(tmp_path_factory):
 def test_wheel_contains_schema_plugin_and_scripts(wheel):
     names = set(zipfile.ZipFile(wheel).namelist())
     for required in ("vrz_cli/usd_schemas/plugInfo.json", "vrz_cli/usd_schemas/generatedSchema.usda",
-                     "vrz_cli/usd_schemas/schema.usda", "vrz_cli/js/validate.mjs", "vrz_cli/cli.py"):
+                     "vrz_cli/usd_schemas/schema.usda", "vrz_cli/io/gltf/js/validate.mjs", "vrz_cli/cli.py"):
         assert required in names
 
 

@@ -1,4 +1,4 @@
-"""Generate ``vrz_cli/hanim_data.py`` from the HAnim 2.0 hierarchy tables.
+"""Generate ``vrz_cli/hanim/tables.py`` from the HAnim 2.0 hierarchy tables.
 
 The source is ``hanim-2.0-hierarchy.md`` (ISO/IEC 19774-1:2019, clause 4.9.6,
 one fenced block per level of articulation). Each table line reads::
@@ -42,7 +42,7 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 DEFAULT_SOURCE = REPO.parent / "shared" / "reference" / "hanim-2.0-hierarchy.md"
-OUTPUT = REPO / "vrz_cli" / "hanim_data.py"
+OUTPUT = REPO / "vrz_cli" / "hanim" / "tables.py"
 
 EXPECTED_COUNTS = {0: 1, 1: 18, 2: 71, 3: 94, 4: 146}
 
@@ -173,7 +173,7 @@ def _check(tables: dict[int, list[dict]]) -> None:
 
 
 def render_module(tables: dict[int, list[dict]], fixes: list[tuple], source_sha256: str) -> str:
-    """The text of ``vrz_cli/hanim_data.py``; a pure function of its inputs."""
+    """The text of ``vrz_cli/hanim/tables.py``; a pure function of its inputs."""
     out = [
         '"""HAnim 2.0 joint : segment : site tables per level of articulation (LOA 0-4).',
         "",

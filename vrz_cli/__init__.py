@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import logging
 
-from .schemas import register_schemas
+from vrz_cli.usd.schemas import register_schemas
 
 __all__ = ["__version__", "register_schemas"]
 __version__ = "0.1.0"

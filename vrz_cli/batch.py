@@ -24,8 +24,8 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
-from .errors import UsageError, VrzError
-from .import_bvh import ImportBvhOptions, import_bvh
+from vrz_cli.errors import UsageError, VrzError
+from vrz_cli.import_bvh import ImportBvhOptions, import_bvh
 
 logger = logging.getLogger(__name__)
 
@@ -90,7 +90,7 @@ def convert_one(path: str, folder: str, import_options: ImportBvhOptions, glb: b
         record.update(frames=result.frames, seconds=round(result.seconds, 6), convention=result.convention,
                       outputs=[str(result.asset_path)])
         if glb:
-            from .export_gltf import ExportGltfOptions, export_gltf
+            from vrz_cli.export_gltf import ExportGltfOptions, export_gltf
 
             glb_path = result.asset_path.with_suffix(".glb")
             export_gltf(result.asset_path, glb_path, ExportGltfOptions(validate=False))

@@ -16,8 +16,8 @@ from pathlib import Path
 
 import click
 
-from . import __version__
-from .errors import VrzError
+from vrz_cli import __version__
+from vrz_cli.errors import VrzError
 
 logger = logging.getLogger("vrz_cli")
 
@@ -89,9 +89,9 @@ def _echo_json(value) -> None:
 def import_bvh_command(inputs, output_dir, into_asset, units, scale, up_axis, position_channels, lenient, layer_format,
                        convention, mapping_file, skin, glb, jobs, scheduler, manifest, force) -> None:
     """Import BVH files (or folders of them) as layered USD humanoid assets."""
-    from .batch import BatchOptions, run_batch
-    from .errors import UsageError
-    from .import_bvh import ImportBvhOptions, add_bvh_clip
+    from vrz_cli.batch import BatchOptions, run_batch
+    from vrz_cli.errors import UsageError
+    from vrz_cli.import_bvh import ImportBvhOptions, add_bvh_clip
 
     options = ImportBvhOptions(
         units=None if units == "auto" else units,
@@ -161,7 +161,7 @@ def _progress_factory():
 
 # -- import-character --------------------------------------------------------
 def _lod_ratios(text: str | None) -> tuple[float, ...]:
-    from .errors import UsageError
+    from vrz_cli.errors import UsageError
 
     if not text:
         return ()
@@ -188,7 +188,7 @@ def _lod_ratios(text: str | None) -> tuple[float, ...]:
 def import_character_command(input_path, output, convention, mapping_file, max_texture, lod, uv, frames_per_second,
                              layer_format, force) -> None:
     """Import a glTF/GLB/VRM character (skin, meshes, materials, morph targets, clips) as a layered asset."""
-    from .import_character import ImportCharacterOptions, import_character
+    from vrz_cli.import_character import ImportCharacterOptions, import_character
 
     options = ImportCharacterOptions(
         convention=None if convention == "auto" else convention,
@@ -219,7 +219,7 @@ def import_character_command(input_path, output, convention, mapping_file, max_t
 @click.option("--units", type=click.Choice(["source", "m", "cm", "mm", "in", "cmu"]), default="source", show_default=True)
 def export_bvh_command(asset, clip, output, units) -> None:
     """Write a clip of an asset back to BVH."""
-    from .export_bvh import ExportBvhOptions, export_bvh
+    from vrz_cli.export_bvh import ExportBvhOptions, export_bvh
 
     result = export_bvh(asset, output, ExportBvhOptions(clip=clip, units=units))
     click.echo(f"{output}: {result.frames} frames, {result.joints} joints")
@@ -236,8 +236,8 @@ def export_bvh_command(asset, clip, output, units) -> None:
 @click.option("--validate/--no-validate", default=True, show_default=True, help="Run the Khronos glTF-Validator on the result.")
 def export_gltf_command(asset, output, clip, all_clips, skin, validate) -> None:
     """Export an asset as a binary glTF 2.0 (GLB) with skin and animations."""
-    from .errors import UsageError
-    from .export_gltf import ExportGltfOptions, export_gltf
+    from vrz_cli.errors import UsageError
+    from vrz_cli.export_gltf import ExportGltfOptions, export_gltf
 
     if clip and all_clips:
         raise UsageError("give --clip or --all-clips, not both")
@@ -262,8 +262,8 @@ def export_gltf_command(asset, output, clip, all_clips, skin, validate) -> None:
 @click.option("--force", is_flag=True)
 def retarget_command(source, target, mapping_file, clip, all_clips, ground_height, no_cleanup, report, output, force) -> None:
     """Retarget clips of SOURCE onto the skeleton of --to; OUT is the target asset with the new clips."""
-    from .errors import UsageError
-    from .retarget_step import RetargetOptions, retarget
+    from vrz_cli.errors import UsageError
+    from vrz_cli.retarget import RetargetOptions, retarget
 
     if clip and all_clips:
         raise UsageError("give --clip or --all-clips, not both")
@@ -293,7 +293,7 @@ def retarget_command(source, target, mapping_file, clip, all_clips, ground_heigh
 @click.option("--json", "as_json", is_flag=True, help="Findings as JSON.")
 def validate_command(paths, as_json) -> None:
     """Validate assets, USD files and glTF/GLB files; exit 1 on errors."""
-    from .validate import validate_path
+    from vrz_cli.validate import validate_path
 
     findings = []
     for path in paths:
@@ -316,7 +316,7 @@ def validate_command(paths, as_json) -> None:
 @click.option("--json", "as_json", is_flag=True, help="Machine-readable summary.")
 def info_command(asset, as_json) -> None:
     """Summarise an asset: layers, joints, clips, blend shapes, sites, muscles."""
-    from .info import asset_info, format_info
+    from vrz_cli.info import asset_info, format_info
 
     summary = asset_info(asset)
     if as_json:
@@ -338,7 +338,7 @@ def hanim_group() -> None:
 @click.option("--force", is_flag=True)
 def hanim_skeleton_command(loa, output, skin, force) -> None:
     """Write an H-Anim reference skeleton (standard pose, adult proportions)."""
-    from .reference import ReferenceOptions, write_reference_skeleton
+    from vrz_cli.hanim.reference import ReferenceOptions, write_reference_skeleton
 
     result = write_reference_skeleton(output, ReferenceOptions(loa=loa, skin=None if skin == "none" else skin, force=force))
     click.echo(f"{result.asset_path}: H-Anim LOA-{loa}, {result.joints} joints, {result.sites} sites")
@@ -348,7 +348,7 @@ def hanim_skeleton_command(loa, output, skin, force) -> None:
 @click.option("--loa", type=click.IntRange(0, 4), default=1, show_default=True)
 def hanim_joints_command(loa) -> None:
     """List the joints of an LOA as joint : segment : parent."""
-    from . import hanim
+    from vrz_cli.hanim import names as hanim
 
     for joint in hanim.joints(loa):
         click.echo(f"{joint.name} : {joint.segment} : {joint.parent or '-'}")
@@ -375,9 +375,9 @@ def hanim_joints_command(loa) -> None:
 def speech_sync_command(asset, text, text_file, engine, voice, emotion, audio, add_face, fps, lead_ms, audio_latency,
                         video_latency, listener_distance, output, force) -> None:
     """Make an asset speak: audio, phones and lip-sync blend-shape weights in its speech layer."""
-    from .coarticulation import CoarticulationOptions
-    from .errors import UsageError
-    from .speech_sync import SpeechSyncOptions, read_text_file, speech_sync
+    from vrz_cli.speech.coarticulation import CoarticulationOptions
+    from vrz_cli.errors import UsageError
+    from vrz_cli.speech_sync import SpeechSyncOptions, read_text_file, speech_sync
 
     if (text is None) == (text_file is None):
         raise UsageError("give --text or --text-file (one of them)")
@@ -410,7 +410,7 @@ def speech_sync_command(asset, text, text_file, engine, voice, emotion, audio, a
 
 # -- motion graphs ---------------------------------------------------------------
 def _seconds(text: str) -> float:
-    from .errors import UsageError
+    from vrz_cli.errors import UsageError
 
     try:
         return float(str(text).strip().removesuffix("s"))
@@ -433,8 +433,8 @@ def _seconds(text: str) -> float:
 @click.option("--force", is_flag=True, help="Replace an existing output folder.")
 def build_graph_command(assets, strategy, cycle, max_edges, threshold, blend, seed, labels, output, force) -> None:
     """Build a motion graph over every clip of ASSETS (one skeleton) into a new asset."""
-    from .errors import UsageError
-    from .graph_steps import BuildGraphOptions, build_graph
+    from vrz_cli.errors import UsageError
+    from vrz_cli.graph_steps import BuildGraphOptions, build_graph
 
     pairs = []
     for text in labels:
@@ -476,8 +476,8 @@ def synth_command(graph_asset, navigate, pose, style, start, xi, tolerance, dura
     """Synthesise motion on the stored motion graph of GRAPH_ASSET into a copy of it."""
     import math
 
-    from .errors import UsageError
-    from .graph_steps import SynthOptions, synth
+    from vrz_cli.errors import UsageError
+    from vrz_cli.graph_steps import SynthOptions, synth
 
     goal = heading = None
     if navigate is not None:
@@ -512,7 +512,7 @@ def synth_command(graph_asset, navigate, pose, style, start, xi, tolerance, dura
 @click.option("--force", is_flag=True, help="Write into an existing report folder.")
 def graph_eval_command(graph_assets, extent, resolution, tolerance, target_error, unit, sweep, output, force) -> None:
     """Navigate from the origin to a grid of goals; write heat maps, sweeps and a report."""
-    from .graph_steps import GraphEvalOptions, graph_eval
+    from vrz_cli.graph_steps import GraphEvalOptions, graph_eval
 
     result = graph_eval(graph_assets, output, GraphEvalOptions(extent=extent, resolution=resolution, tolerance=tolerance,
                                                                target_error=target_error, unit=unit, sweep=sweep, force=force))
@@ -531,7 +531,7 @@ def graph_eval_command(graph_assets, extent, resolution, tolerance, target_error
 @click.option("--no-validate", is_flag=True, help="Skip the validators.")
 def demo_command(output_dir, no_validate) -> None:
     """Run the main job on the bundled sample and print what it made."""
-    from .demo import run_demo
+    from vrz_cli.demo import run_demo
 
     report = run_demo(output_dir, validate=not no_validate)
     for line in report.lines:

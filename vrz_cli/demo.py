@@ -17,7 +17,7 @@ import shutil
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .errors import VrzError
+from vrz_cli.errors import VrzError
 
 logger = logging.getLogger(__name__)
 
@@ -38,12 +38,12 @@ class DemoReport:
 
 
 def run_demo(output_dir: str | os.PathLike = "out/demo", *, validate: bool = True) -> DemoReport:
-    from .export_bvh import ExportBvhOptions, export_bvh
-    from .export_gltf import ExportGltfOptions, export_gltf
-    from .import_bvh import ImportBvhOptions, import_bvh
-    from .import_character import ImportCharacterOptions, import_character
-    from .reference import ReferenceOptions, write_reference_skeleton
-    from .validate import validate_path
+    from vrz_cli.export_bvh import ExportBvhOptions, export_bvh
+    from vrz_cli.export_gltf import ExportGltfOptions, export_gltf
+    from vrz_cli.import_bvh import ImportBvhOptions, import_bvh
+    from vrz_cli.import_character import ImportCharacterOptions, import_character
+    from vrz_cli.hanim.reference import ReferenceOptions, write_reference_skeleton
+    from vrz_cli.validate import validate_path
 
     output_dir = Path(output_dir)
     sample = samples_dir() / "bvh" / "walk_35_01.bvh"
@@ -115,8 +115,8 @@ def run_demo(output_dir: str | os.PathLike = "out/demo", *, validate: bool = Tru
 
 def _retarget_step(report: DemoReport, source: Path, target: Path, out: Path, validate: bool) -> None:
     """The sample walk onto another humanoid (other proportions, rest pose and joints), feet cleaned, as GLB."""
-    from .export_gltf import ExportGltfOptions, export_gltf
-    from .retarget_step import RetargetOptions, retarget
+    from vrz_cli.export_gltf import ExportGltfOptions, export_gltf
+    from vrz_cli.retarget import RetargetOptions, retarget
 
     result = retarget(source.parent, target.parent, out, RetargetOptions(report=True))
     clip = result.report["clips"][0]
@@ -134,9 +134,9 @@ def _retarget_step(report: DemoReport, source: Path, target: Path, out: Path, va
 
 def _motion_graph_step(output_dir: Path, report: DemoReport, validate: bool) -> None:
     """Two sample walks of one subject into one asset, a motion graph over them, a synthesised walk to a goal, its GLB."""
-    from .export_gltf import ExportGltfOptions, export_gltf
-    from .graph_steps import BuildGraphOptions, SynthOptions, build_graph, synth
-    from .import_bvh import ImportBvhOptions, add_bvh_clip, import_bvh
+    from vrz_cli.export_gltf import ExportGltfOptions, export_gltf
+    from vrz_cli.graph_steps import BuildGraphOptions, SynthOptions, build_graph, synth
+    from vrz_cli.import_bvh import ImportBvhOptions, add_bvh_clip, import_bvh
 
     walks = [samples_dir() / "bvh" / name for name in ("walk_16_23.bvh", "walk_16_27.bvh")]
     for walk in walks:
@@ -164,7 +164,7 @@ def _motion_graph_step(output_dir: Path, report: DemoReport, validate: bool) -> 
     validator = f"; glTF-Validator: {exported.validator_errors} errors, {exported.validator_warnings} warnings" if validate else ""
     report.lines.append(f"exported {glb_path} ({exported.animations} animation{validator})")
     if validate:
-        from .validate import validate_path
+        from vrz_cli.validate import validate_path
 
         for path in (graph.asset_path, walked.asset_path):
             findings = validate_path(path)
@@ -181,9 +181,9 @@ DEMO_SENTENCE = "Hello, my name is Bob."
 
 def _speak(report: DemoReport, walk_asset: Path, output_dir: Path, validate: bool) -> None:
     """The walking mannequin says :data:`DEMO_SENTENCE` on a generated head: USD, WAV and GLB, validated."""
-    from .export_gltf import ExportGltfOptions, export_gltf
-    from .speech_sync import SpeechSyncOptions, speech_sync
-    from .validate import validate_path
+    from vrz_cli.export_gltf import ExportGltfOptions, export_gltf
+    from vrz_cli.speech_sync import SpeechSyncOptions, speech_sync
+    from vrz_cli.validate import validate_path
 
     speaking = speech_sync(walk_asset, output_dir / f"{walk_asset.stem}_speaking",
                            SpeechSyncOptions(text=DEMO_SENTENCE, add_face=True))

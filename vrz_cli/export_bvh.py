@@ -16,12 +16,12 @@ from pathlib import Path
 
 import numpy as np
 
-from . import bvh as bvh_codec
-from . import quat
-from .errors import BadDataError, UsageError
-from .stage import Asset
-from .units import UNITS
-from .usdskel import read_animation, read_skeleton
+from vrz_cli.io import bvh as bvh_codec
+from vrz_cli.core import quat
+from vrz_cli.errors import BadDataError, UsageError
+from vrz_cli.usd.stage import Asset
+from vrz_cli.core.units import UNITS
+from vrz_cli.usd.skel import read_animation, read_skeleton
 
 _ROOT_CHANNELS = ("Xposition", "Yposition", "Zposition", "Zrotation", "Xrotation", "Yrotation")
 _JOINT_CHANNELS = ("Zrotation", "Xrotation", "Yrotation")
@@ -147,7 +147,7 @@ def _channel_layout(skel_prim, skeleton) -> list[tuple[str, ...]]:
 
 
 def _end_sites(asset: Asset, skel_prim, skeleton) -> list[tuple[int, np.ndarray]]:
-    from .schemas import HANIM_SITE
+    from vrz_cli.usd.schemas import HANIM_SITE
 
     lookup = {name: index for index, name in enumerate(skeleton.joint_names)}
     sites = []

@@ -37,12 +37,12 @@ from pathlib import Path
 
 import numpy as np
 
-from . import quat
-from .errors import BadDataError, UsageError, ValidationError
-from .export_bvh import animation_in_skeleton_order, find_skeleton_prim
-from .gltf import ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER, GltfBuilder
-from .stage import Asset
-from .usdskel import _column_matrices, read_animation, read_skeleton
+from vrz_cli.core import quat
+from vrz_cli.errors import BadDataError, UsageError, ValidationError
+from vrz_cli.export_bvh import animation_in_skeleton_order, find_skeleton_prim
+from vrz_cli.io.gltf.codec import ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER, GltfBuilder
+from vrz_cli.usd.stage import Asset
+from vrz_cli.usd.skel import _column_matrices, read_animation, read_skeleton
 
 logger = logging.getLogger(__name__)
 
@@ -112,7 +112,7 @@ class _CharacterBuilder(GltfBuilder):
 def _skin_meshes(asset: Asset, skel_prim, skeleton, skin: str) -> list:
     from pxr import UsdGeom, UsdSkel
 
-    from .integument import read_skinned_mesh
+    from vrz_cli.usd.integument import read_skinned_mesh
 
     if skin not in SKIN_CHOICES:
         raise UsageError(f"--skin must be one of {SKIN_CHOICES}, got {skin!r}")
@@ -130,9 +130,9 @@ def _skin_meshes(asset: Asset, skel_prim, skeleton, skin: str) -> list:
         if meshes:
             return meshes
         skin = "smooth"
-    from .export_bvh import _end_sites
-    from .integument import SkinnedMesh
-    from .mannequin import build_mannequin
+    from vrz_cli.export_bvh import _end_sites
+    from vrz_cli.usd.integument import SkinnedMesh
+    from vrz_cli.core.mannequin import build_mannequin
 
     mannequin = build_mannequin(skeleton, mode=skin, tips=_end_sites(asset, skel_prim, skeleton))
     return [SkinnedMesh("Mannequin", mannequin.points, mannequin.normals, mannequin.triangles,
@@ -239,7 +239,7 @@ class _MaterialWriter:
         self.textures: dict[tuple[int, int], int] = {}
 
     def texture_info(self, texture, extensions_used: set[str]) -> dict:
-        from .textures import sniff_mime_type
+        from vrz_cli.io.textures import sniff_mime_type
 
         path = texture.resolved_path
         if path is None or not Path(path).is_file():
@@ -313,7 +313,7 @@ def _rest_scales(skel_prim, joint_count: int) -> np.ndarray:
     """Joint-local rest scales from ``restTransforms`` (ones when not authored)."""
     from pxr import UsdSkel
 
-    from .usdskel import decompose_matrices
+    from vrz_cli.usd.skel import decompose_matrices
 
     rest = UsdSkel.Skeleton(skel_prim).GetRestTransformsAttr().Get()
     if rest is None or len(rest) != joint_count:
@@ -326,7 +326,7 @@ def export_gltf(asset_path: str | os.PathLike, output: str | os.PathLike, option
     """Write the asset as a GLB at ``output`` (plus one GLB per other LOD variant when ``options.lods``)."""
     from pxr import Usd
 
-    from .integument import LOD_VARIANT_SET
+    from vrz_cli.usd.integument import LOD_VARIANT_SET
 
     output = Path(output)
     asset = Asset.open(asset_path)
@@ -358,7 +358,7 @@ def export_gltf(asset_path: str | os.PathLike, output: str | os.PathLike, option
 
 
 def _lod_variant_sets(stage) -> list:
-    from .integument import LOD_VARIANT_SET
+    from vrz_cli.usd.integument import LOD_VARIANT_SET
 
     return [prim for prim in stage.Traverse() if prim.GetVariantSets().HasVariantSet(LOD_VARIANT_SET)]
 
@@ -446,7 +446,7 @@ def _export_one(asset: Asset, output: Path, options: ExportGltfOptions) -> Expor
     builder.write_glb(output)
     errors = warnings = None
     if options.validate:
-        from .gltf_validator import validate_gltf
+        from vrz_cli.io.gltf.validator import validate_gltf
 
         report = validate_gltf(output)
         errors, warnings = report.errors, report.warnings
@@ -467,8 +467,8 @@ def _speech_audio(asset: Asset, output: Path) -> list[dict]:
     """
     from pxr import UsdMedia
 
-    from .atomic import write_bytes
-    from .schemas import SPEECH
+    from vrz_cli.io.atomic import write_bytes
+    from vrz_cli.usd.schemas import SPEECH
 
     entries = []
     speeches = [prim for prim in asset.stage.Traverse() if prim.GetTypeName() == SPEECH]

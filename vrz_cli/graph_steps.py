@@ -1,7 +1,7 @@
 """The motion-graph steps ``build-graph``, ``synth`` and ``graph-eval``.
 
-This is the asset edge of :mod:`vrz_cli.motion_graph` and
-:mod:`vrz_cli.motion_graph_search`:
+This is the asset edge of :mod:`vrz_cli.graph.motion_graph` and
+:mod:`vrz_cli.graph.search`:
 
 * ``build-graph`` reads every SkelAnimation of one or more assets that share
   one skeleton, writes a new asset (the first input's skeleton and
@@ -37,15 +37,15 @@ from pathlib import Path
 
 import numpy as np
 
-from . import motion_graph as mg
-from . import motion_graph_search as search
-from .atomic import write_bytes, write_text
-from .errors import BadDataError, UsageError
-from .export_bvh import animation_in_skeleton_order, find_skeleton_prim
-from .schemas import MOTION_GRAPH
-from .skeleton import Skeleton
-from .stage import ENTITIES, USDC_THRESHOLD, Asset, StageSettings, make_identifier
-from .usdskel import MOTION_SCOPE, read_animation, read_skeleton, write_animation
+from vrz_cli.graph import motion_graph as mg
+from vrz_cli.graph import search
+from vrz_cli.io.atomic import write_bytes, write_text
+from vrz_cli.errors import BadDataError, UsageError
+from vrz_cli.export_bvh import animation_in_skeleton_order, find_skeleton_prim
+from vrz_cli.usd.schemas import MOTION_GRAPH
+from vrz_cli.core.skeleton import Skeleton
+from vrz_cli.usd.stage import ENTITIES, USDC_THRESHOLD, Asset, StageSettings, make_identifier
+from vrz_cli.usd.skel import MOTION_SCOPE, read_animation, read_skeleton, write_animation
 
 logger = logging.getLogger(__name__)
 
@@ -121,7 +121,7 @@ def skeleton_info(asset: Asset) -> SkeletonInfo:
 
 
 def posture_weights(info: SkeletonInfo) -> np.ndarray:
-    """(J,) posture-distance weights from the H-Anim names, summing to 1 (:data:`vrz_cli.motion_graph.ROLE_WEIGHTS`).
+    """(J,) posture-distance weights from the H-Anim names, summing to 1 (:data:`vrz_cli.graph.motion_graph.ROLE_WEIGHTS`).
 
     The root weighs its tilt (``pelvis``); hips, knees, shoulders and elbows
     their role's weight each; ``spine`` is shared out over the ``vl*``/``vt*``
@@ -178,7 +178,7 @@ def _asset_clips(asset: Asset, info: SkeletonInfo, rate: float) -> list[tuple[ob
     """(prim, translations, rotations, dropped calibration frames) of every SkelAnimation, resampled to ``rate``."""
     from pxr import UsdSkel
 
-    from .retarget_step import resample
+    from vrz_cli.retarget import resample
 
     prims = [prim for prim in asset.stage.Traverse() if prim.IsA(UsdSkel.Animation)]
     if not prims:
@@ -193,7 +193,7 @@ def _asset_clips(asset: Asset, info: SkeletonInfo, rate: float) -> list[tuple[ob
 
 
 def clip_from_prim(prim, info: SkeletonInfo, frames_per_second: float) -> mg.Clip:
-    """A :class:`vrz_cli.motion_graph.Clip` of a SkelAnimation, one frame per time code; its label from ``vrz:label``."""
+    """A :class:`vrz_cli.graph.motion_graph.Clip` of a SkelAnimation, one frame per time code; its label from ``vrz:label``."""
     translations, rotations = animation_in_skeleton_order(read_animation(prim), info.skeleton.joint_paths(), info.skeleton)
     label_attribute = prim.GetAttribute("vrz:label")
     label = str(label_attribute.Get()) if label_attribute and label_attribute.HasAuthoredValue() else prim.GetName()
@@ -304,7 +304,7 @@ class LoadedGraph:
 
 
 def read_motion_graph(asset: Asset) -> LoadedGraph:
-    """The first ``MotionGraph`` prim of ``asset`` as a :class:`vrz_cli.motion_graph.MotionGraph`, without rebuilding it."""
+    """The first ``MotionGraph`` prim of ``asset`` as a :class:`vrz_cli.graph.motion_graph.MotionGraph`, without rebuilding it."""
     prims = [prim for prim in asset.stage.Traverse() if prim.GetTypeName() == MOTION_GRAPH]
     if not prims:
         raise BadDataError("asset has no MotionGraph prim (make one with `vrz build-graph`)", where=asset.root_path)

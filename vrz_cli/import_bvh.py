@@ -21,14 +21,14 @@ from pathlib import Path
 
 import numpy as np
 
-from . import bvh as bvh_codec
-from . import quat
-from .errors import BadDataError, UsageError
-from .humanoid import Naming, Site, apply_humanoid_api, resolve_naming, site_names_for_tips, write_sites
-from .skeleton import Skeleton
-from .stage import USDC_THRESHOLD, Asset, StageSettings, make_identifier
-from .units import detect_unit, meters_per_unit
-from .usdskel import MOTION_SCOPE, SKELETON_PRIM, read_skeleton, write_animation, write_skeleton
+from vrz_cli.io import bvh as bvh_codec
+from vrz_cli.core import quat
+from vrz_cli.errors import BadDataError, UsageError
+from vrz_cli.usd.humanoid import Naming, Site, apply_humanoid_api, resolve_naming, site_names_for_tips, write_sites
+from vrz_cli.core.skeleton import Skeleton
+from vrz_cli.usd.stage import USDC_THRESHOLD, Asset, StageSettings, make_identifier
+from vrz_cli.core.units import detect_unit, meters_per_unit
+from vrz_cli.usd.skel import MOTION_SCOPE, SKELETON_PRIM, read_skeleton, write_animation, write_skeleton
 
 logger = logging.getLogger(__name__)
 
@@ -232,8 +232,8 @@ def write_motion_clip(asset: Asset, motion: ConvertedMotion, clip: str, *, sourc
 
 
 def write_mannequin_layer(asset: Asset, skeleton: Skeleton, tips, mode: str) -> None:
-    from . import mannequin
-    from .integument import write_skinned_mesh
+    from vrz_cli.core import mannequin
+    from vrz_cli.usd.integument import write_skinned_mesh
 
     mesh = mannequin.build_mannequin(skeleton, mode=mode, tips=tips)
     root_path = asset.default_prim.GetPath()

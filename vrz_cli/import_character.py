@@ -58,14 +58,14 @@ from typing import Any
 
 import numpy as np
 
-from . import quat
-from .errors import BadDataError, ParseError, UsageError
-from .gltf import GltfDocument, accessor_array, read_gltf
-from .humanoid import Naming, Site, apply_humanoid_api, resolve_naming, site_names_for_tips, write_sites
-from .integument import GeometryLevel, MaterialData, SkinnedMesh, TextureData
-from .skeleton import Skeleton, depth_levels, local_to_world_matrices, trs_matrices
-from .stage import Asset, StageSettings, make_identifier
-from .usdskel import MOTION_SCOPE, SKELETON_PRIM, decompose_matrices
+from vrz_cli.core import quat
+from vrz_cli.errors import BadDataError, ParseError, UsageError
+from vrz_cli.io.gltf.codec import GltfDocument, accessor_array, read_gltf
+from vrz_cli.usd.humanoid import Naming, Site, apply_humanoid_api, resolve_naming, site_names_for_tips, write_sites
+from vrz_cli.usd.integument import GeometryLevel, MaterialData, SkinnedMesh, TextureData
+from vrz_cli.core.skeleton import Skeleton, depth_levels, local_to_world_matrices, trs_matrices
+from vrz_cli.usd.stage import Asset, StageSettings, make_identifier
+from vrz_cli.usd.skel import MOTION_SCOPE, SKELETON_PRIM, decompose_matrices
 
 logger = logging.getLogger(__name__)
 
@@ -323,7 +323,7 @@ def _float_accessor(doc: GltfDocument, index: Any, where: str, components: int |
 
 
 def _load_document(path: Path) -> GltfDocument:
-    from .meshopt import decode_meshopt_document
+    from vrz_cli.io.gltf.meshopt import decode_meshopt_document
 
     doc = read_gltf(path)
     source = doc.source
@@ -438,7 +438,7 @@ def _vrm_humanoid(doc: GltfDocument, node_count: int) -> tuple[int | None, dict[
             if not isinstance(bone, str):
                 raise ParseError(f"broken VRM humanoid map: bone name {bone!r}", where=_where(source, *base, position, "bone"))
             entries.append((bone, node, (*base, position, "node")))
-    from . import hanim
+    from vrz_cli.hanim import names as hanim
 
     known = set(hanim.PRESETS["vrm" if version == 1 else "vrm0"].joints)
     bone_of_node: dict[int, str] = {}
@@ -668,7 +668,7 @@ def _tips(skeleton: Skeleton) -> tuple[tuple[int, np.ndarray], ...]:
 
 
 def _rest_world(skeleton: Skeleton) -> tuple[np.ndarray, np.ndarray]:
-    from .skeleton import forward_kinematics
+    from vrz_cli.core.skeleton import forward_kinematics
 
     rotations, positions = forward_kinematics(skeleton.parents, skeleton.rest_rotations[None], skeleton.rest_translations[None])
     return rotations[0], positions[0]
@@ -676,7 +676,7 @@ def _rest_world(skeleton: Skeleton) -> tuple[np.ndarray, np.ndarray]:
 
 def _joint_names(nodes: list[dict], joint_nodes: list[int]) -> tuple[tuple[str, ...], tuple[str, ...]]:
     """Sanitised unique joint names and the source names (``node<N>`` for unnamed nodes)."""
-    from .bvh import sanitize_joint_names
+    from vrz_cli.io.bvh import sanitize_joint_names
 
     source_names = []
     for node in joint_nodes:
@@ -765,7 +765,7 @@ def _decode_draco(doc: GltfDocument, primitive: dict, where: str) -> dict[str, n
 
 
 def _read_primitive(doc: GltfDocument, mesh_index: int, primitive_index: int, primitive: dict) -> _Primitive | None:
-    from .meshopt import check_quantized_attribute
+    from vrz_cli.io.gltf.meshopt import check_quantized_attribute
 
     source = doc.source
     where = _where(source, "meshes", mesh_index, "primitives", primitive_index)
@@ -977,7 +977,7 @@ class _ImageTable:
     Each image gets a unique file stem; PNG and JPEG keep their format, every
     other format (WebP …) is converted to PNG, so the asset path is known as
     soon as the bytes are (the format is sniffed from them, as
-    :func:`vrz_cli.textures.convert_for_usd` does).
+    :func:`vrz_cli.io.textures.convert_for_usd` does).
     """
 
     def __init__(self, doc: GltfDocument) -> None:
@@ -1001,7 +1001,7 @@ class _ImageTable:
 
     def use(self, index: int, color_space: str) -> str:
         """The asset path of image ``index``, loading it; any colour use makes it ``srgb``."""
-        from .textures import sniff_mime_type
+        from vrz_cli.io.textures import sniff_mime_type
 
         if index not in self._loaded:
             data, mime = _image_bytes(self._doc, index)
@@ -1018,7 +1018,7 @@ class _ImageTable:
 
 
 def _image_bytes(doc: GltfDocument, index: int) -> tuple[bytes, str | None]:
-    from .gltf import _decode_data_uri, _read_external
+    from vrz_cli.io.gltf.codec import _decode_data_uri, _read_external
 
     where = _where(doc.source, "images", index)
     image = _object(_array(doc.json, "images", doc.source)[index], where)
@@ -1312,7 +1312,7 @@ def _vrm_expressions(doc: GltfDocument, mesh_of_gltf_mesh: dict[int, list[int]],
 
 def _viseme_mapping(source_names: Sequence[str], tokens: Sequence[str], expressions: Mapping[str, list[tuple[str, float]]]) -> VisemeMapping | None:
     """The 15-viseme mapping of one mesh, from its target names or its VRM expressions."""
-    from .visemes import viseme_mapping_for
+    from vrz_cli.speech.visemes import viseme_mapping_for
 
     expression_names = list(expressions)
     candidates = expression_names + [name for name in source_names if name not in expressions]
@@ -1574,7 +1574,7 @@ def _naming(skeleton: Skeleton, joint_nodes: list[int], bone_of_node: dict[int, 
     preset knows; when detection over all joints fails it is tried again
     over the joints that move vertices, and the preset found is applied to all.
     """
-    from . import hanim
+    from vrz_cli.hanim import names as hanim
 
     explicit = options.mapping_file is not None or options.convention not in (None, "auto")
     if vrm_version is not None and not explicit:
@@ -1594,7 +1594,7 @@ def _merge_primitives(doc: GltfDocument, primitives: list[_Primitive], mesh_inde
                       joint_map: np.ndarray | None, rigid_joint: int | None, geometry: np.ndarray,
                       options: ImportCharacterOptions) -> dict[str, Any]:
     """One mesh from a mesh node's primitives, in skel space at the bind pose."""
-    from .skinning import normalize_influences
+    from vrz_cli.core.skinning import normalize_influences
 
     source = doc.source
     groups: dict[tuple, int] = {}
@@ -1668,7 +1668,7 @@ def _merge_primitives(doc: GltfDocument, primitives: list[_Primitive], mesh_inde
 
 def _atlas(mesh: SkinnedMesh) -> SkinnedMesh:
     """Give a mesh without UVs an xatlas atlas; seams split vertices, so every per-vertex array is remapped."""
-    from .mannequin import atlas_uvs
+    from vrz_cli.core.mannequin import atlas_uvs
 
     mapping, new_triangles, uvs = atlas_uvs(mesh.points, mesh.triangles)
     logger.info("mesh %s: generated UVs (%d → %d vertices)", mesh.name, len(mesh.points), len(mapping))
@@ -1692,7 +1692,7 @@ def _atlas(mesh: SkinnedMesh) -> SkinnedMesh:
 
 def _lod_mesh(mesh: SkinnedMesh, ratio: float, max_influences: int, *, measure: bool = True) -> tuple[SkinnedMesh, float]:
     """A decimated copy of ``mesh`` with every attribute transferred, and its Hausdorff distance (metres, 0 unless ``measure``)."""
-    from .lod import build_lod, closest_points, hausdorff_distance
+    from vrz_cli.core.lod import build_lod, closest_points, hausdorff_distance
 
     if len(mesh.triangles) < _MIN_LOD_TRIANGLES:
         return mesh, 0.0
@@ -1774,7 +1774,7 @@ def _column_to_usd(matrices: np.ndarray):
 def write_skeleton_layer(asset: Asset, character: Character) -> None:
     from pxr import Sdf, Vt
 
-    from .usdskel import write_skeleton
+    from vrz_cli.usd.skel import write_skeleton
 
     skeleton_data = character.skeleton
     skeleton = skeleton_data.skeleton
@@ -1799,9 +1799,9 @@ def write_skeleton_layer(asset: Asset, character: Character) -> None:
 def write_integument_layer(asset: Asset, character: Character, options: ImportCharacterOptions) -> list[LodReport]:
     from pxr import Sdf, UsdGeom, Vt
 
-    from .integument import write_geometry, write_material
-    from .schemas import VISEME_SET_API
-    from .textures import convert_for_usd, thumbnail
+    from vrz_cli.usd.integument import write_geometry, write_material
+    from vrz_cli.usd.schemas import VISEME_SET_API
+    from vrz_cli.io.textures import convert_for_usd, thumbnail
 
     levels, reports = _geometry_levels(character, options)
     root_path = asset.default_prim.GetPath()
@@ -1854,7 +1854,7 @@ def write_integument_layer(asset: Asset, character: Character, options: ImportCh
 def write_motion_layer(asset: Asset, character: Character) -> None:
     from pxr import Sdf, UsdGeom, UsdSkel, Vt
 
-    from .usdskel import write_animation
+    from vrz_cli.usd.skel import write_animation
 
     root_path = asset.default_prim.GetPath()
     joint_paths = character.skeleton.skeleton.joint_paths()

@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import os
 
-from .schemas import ACTION_LINE, HANIM_HUMANOID_API, HANIM_SITE, MOTION_GRAPH, SPEECH, VISEME_SET_API
-from .stage import Asset
+from vrz_cli.usd.schemas import ACTION_LINE, HANIM_HUMANOID_API, HANIM_SITE, MOTION_GRAPH, SPEECH, VISEME_SET_API
+from vrz_cli.usd.stage import Asset
 
 
 def asset_info(path: str | os.PathLike) -> dict:

@@ -25,11 +25,11 @@ from pathlib import Path
 
 import numpy as np
 
-from . import quat
-from .atomic import write_text
-from .errors import BadDataError, UsageError
-from .export_bvh import animation_in_skeleton_order, find_skeleton_prim
-from .retarget import (
+from vrz_cli.core import quat
+from vrz_cli.io.atomic import write_text
+from vrz_cli.errors import BadDataError, UsageError
+from vrz_cli.export_bvh import animation_in_skeleton_order, find_skeleton_prim
+from vrz_cli.core.retargeting import (
     cleanup_footskate,
     contact_slip,
     correspond,
@@ -38,9 +38,9 @@ from .retarget import (
     leg_length,
     transfer,
 )
-from .skeleton import forward_kinematics, partial_forward_kinematics
-from .stage import USDC_THRESHOLD, Asset
-from .usdskel import MOTION_SCOPE, SKELETON_PRIM, read_animation, read_skeleton, write_animation
+from vrz_cli.core.skeleton import forward_kinematics, partial_forward_kinematics
+from vrz_cli.usd.stage import USDC_THRESHOLD, Asset
+from vrz_cli.usd.skel import MOTION_SCOPE, SKELETON_PRIM, read_animation, read_skeleton, write_animation
 
 logger = logging.getLogger(__name__)
 
@@ -105,7 +105,7 @@ def load_pair_file(path, source_names, target_names) -> dict[str, str]:
 def _source_clips(asset: Asset, skel_prim, options: RetargetOptions) -> list:
     from pxr import UsdSkel
 
-    from .export_bvh import find_clip
+    from vrz_cli.export_bvh import find_clip
 
     if options.all_clips:
         clips = [prim for prim in asset.stage.Traverse() if prim.IsA(UsdSkel.Animation)]

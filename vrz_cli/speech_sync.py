@@ -2,25 +2,25 @@
 
 One call of :func:`speech_sync` does, in order:
 
-1. **Speech.** Synthesise the text with an engine (:func:`vrz_cli.tts.synthesize`:
+1. **Speech.** Synthesise the text with an engine (:func:`vrz_cli.speech.tts.synthesize`:
    eSpeak NG in process, Festival through its warm loopback server, or a cold
    Festival per chunk), or, with ``audio``, force-align a recording of the
-   text (:func:`vrz_cli.align.align`). Either gives the audio and a phone
+   text (:func:`vrz_cli.speech.align.align`). Either gives the audio and a phone
    timeline in seconds from the first sample. Text of any length is chunked
    per sentence.
 2. **Visemes.** Phones → 15-set viseme segments → Cohen–Massaro curves
-   (:func:`vrz_cli.coarticulation.viseme_curves`) sampled at
+   (:func:`vrz_cli.speech.coarticulation.viseme_curves`) sampled at
    ``frames_per_second`` (default: the asset's time codes per second), with
    the visual lead and the folded latencies of the options.
 3. **Targets.** Each face mesh (a Mesh bound to the skeleton with
    ``skel:blendShapes``) maps visemes to its own blend shapes through its
    ``VisemeSetAPI``. A face without one gets one authored from
-   :func:`vrz_cli.visemes.viseme_mapping_for` on its blend-shape names
+   :func:`vrz_cli.speech.visemes.viseme_mapping_for` on its blend-shape names
    (15-set names, ARKit-style, VRM or Rocketbox targets). With an emotion,
-   :func:`vrz_cli.coarticulation.emotion_curve` adds its expression targets.
+   :func:`vrz_cli.speech.coarticulation.emotion_curve` adds its expression targets.
    If no mesh has a viseme target, the step stops with an error naming the
    meshes and the missing visemes, unless ``add_face`` asks for the
-   parametric head of :mod:`vrz_cli.face`.
+   parametric head of :mod:`vrz_cli.speech.face`.
 4. **Layer.** Everything is written into the asset's **speech layer** through
    its controller, and nowhere else — in particular not into the integument
    layer: the generated head is the speech entity's own geometry. Each run
@@ -87,13 +87,13 @@ from typing import Mapping
 
 import numpy as np
 
-from .atomic import atomic_output
-from .coarticulation import EMOTIONS, CoarticulationOptions
-from .errors import BadDataError, UsageError
-from .schemas import SPEECH, VISEME_SET_API
-from .stage import Asset
-from .tts import DEFAULT_MAX_CHUNK_CHARACTERS, Utterance
-from .visemes import VISEME_15_TO_9, VISEMES_9, VISEMES_15
+from vrz_cli.io.atomic import atomic_output
+from vrz_cli.speech.coarticulation import EMOTIONS, CoarticulationOptions
+from vrz_cli.errors import BadDataError, UsageError
+from vrz_cli.usd.schemas import SPEECH, VISEME_SET_API
+from vrz_cli.usd.stage import Asset
+from vrz_cli.speech.tts import DEFAULT_MAX_CHUNK_CHARACTERS, Utterance
+from vrz_cli.speech.visemes import VISEME_15_TO_9, VISEMES_9, VISEMES_15
 
 logger = logging.getLogger(__name__)
 
@@ -126,7 +126,7 @@ class SpeechSyncOptions:
     ``engine``: ``espeak``, ``festival`` (warm server) or ``festival-batch``;
     ``voice``: an engine voice (None: its US English default). ``audio``: a
     WAV recording to align instead of synthesising. ``emotion``: one of
-    :data:`vrz_cli.coarticulation.EMOTIONS` or None, shown at
+    :data:`vrz_cli.speech.coarticulation.EMOTIONS` or None, shown at
     ``emotion_intensity`` (0–1). ``add_face``: generate the parametric head.
     ``frames_per_second``: weight samples per second (None: the asset's
     ``timeCodesPerSecond``). ``coarticulation``: the Cohen–Massaro parameters
@@ -307,11 +307,11 @@ def speak(options: SpeechSyncOptions) -> Utterance:
         raise UsageError(f"nothing to say: the text is empty ({text!r})")
     check_characters(text, "recorded" if options.audio is not None else options.engine, options.voice)
     if options.audio is not None:
-        from .align import align
+        from vrz_cli.speech.align import align
 
         utterance = align(options.audio, text)
     else:
-        from . import tts
+        from vrz_cli.speech import tts
 
         utterance = tts.synthesize(text, options.engine, options.voice,
                                    max_chunk_characters=options.max_chunk_characters)
@@ -320,7 +320,7 @@ def speak(options: SpeechSyncOptions) -> Utterance:
 
 
 def _check_speakable(utterance: Utterance, text: str) -> None:
-    from .visemes import phone_class
+    from vrz_cli.speech.visemes import phone_class
 
     if all(phone_class(phone.symbol, utterance.phone_set).visemes == ("sil",) for phone in utterance.phones):
         raise UsageError(f"nothing to say: the text has no speakable words ({text[:60]!r})")
@@ -417,7 +417,7 @@ def face_targets(mesh_prim) -> FaceTargets:
     """How ``mesh_prim`` shows visemes: its VisemeSetAPI, else a mapping found from its blend-shape names."""
     from pxr import UsdSkel
 
-    from .visemes import viseme_mapping_for
+    from vrz_cli.speech.visemes import viseme_mapping_for
 
     blend_shapes = tuple(str(name) for name in (UsdSkel.BindingAPI(mesh_prim).GetBlendShapesAttr().Get() or []))
     generated = bool(mesh_prim.GetCustomDataByKey("vrz:generatedFace"))
@@ -465,7 +465,7 @@ def _bind_world(skel_prim, skeleton) -> np.ndarray:
     """(J, 4, 4) column-vector joint matrices in skel space at the bind pose (rest pose if unbound)."""
     from pxr import UsdSkel
 
-    from .skeleton import forward_kinematics, trs_matrices
+    from vrz_cli.core.skeleton import forward_kinematics, trs_matrices
 
     bind = UsdSkel.Skeleton(skel_prim).GetBindTransformsAttr().Get()
     if bind is not None and len(bind) == skeleton.joint_count:
@@ -476,7 +476,7 @@ def _bind_world(skel_prim, skeleton) -> np.ndarray:
 
 def _site_tips(stage, skel_prim, skeleton, world: np.ndarray) -> list[tuple[int, np.ndarray, str]]:
     """End-effector sites of ``skel_prim`` as ``(joint index, skel-space position, name)``."""
-    from .schemas import HANIM_SITE
+    from vrz_cli.usd.schemas import HANIM_SITE
 
     lookup = {name: index for index, name in enumerate(skeleton.joint_names)}
     lookup.update({token: index for index, token in enumerate(skeleton.joint_paths())})
@@ -500,7 +500,7 @@ def _site_tips(stage, skel_prim, skeleton, world: np.ndarray) -> list[tuple[int,
 
 def _head_geometry(mesh_prims, joint_tokens, head_joint: int) -> np.ndarray:
     """Points of ``mesh_prims`` carried mostly (weight ≥ 0.5) by the head joint, skel space."""
-    from .integument import read_skinned_mesh
+    from vrz_cli.usd.integument import read_skinned_mesh
 
     pieces = []
     for prim in mesh_prims:
@@ -521,8 +521,8 @@ def add_face(stage, skel_prim, other_meshes, up_axis: str, face_options=None) ->
     joint); the head encloses the geometry ``other_meshes`` carry on that
     joint. Authoring goes to the stage's EditTarget.
     """
-    from . import face as face_module
-    from .usdskel import read_skeleton
+    from vrz_cli.speech import face as face_module
+    from vrz_cli.usd.skel import read_skeleton
 
     skeleton = read_skeleton(skel_prim)
     world = _bind_world(skel_prim, skeleton)
@@ -557,8 +557,8 @@ def speech_curves(utterance: Utterance, coarticulation: CoarticulationOptions):
     frames before the audio (a silence); frame ``f`` is at audio time
     ``(f − preroll_frames) / fps`` seconds and runs to the audio's end.
     """
-    from .coarticulation import viseme_curves
-    from .visemes import VisemeTrack, utterance_viseme_track
+    from vrz_cli.speech.coarticulation import viseme_curves
+    from vrz_cli.speech.visemes import VisemeTrack, utterance_viseme_track
 
     fps = float(coarticulation.frames_per_second)
     preroll_frames = max(0, int(math.ceil(coarticulation.offset_seconds * fps - 1e-9)))
@@ -589,8 +589,8 @@ def target_weights(curves, faces: list[FaceTargets], *, emotion: str | None, emo
     A face's channels start from its default weights (glTF imports record
     them), so shapes the speech does not drive keep their resting value.
     """
-    from .coarticulation import emotion_curve
-    from .visemes import target_curves
+    from vrz_cli.speech.coarticulation import emotion_curve
+    from vrz_cli.speech.visemes import target_curves
 
     leading = list(dict.fromkeys(str(name) for name in leading_names))
     names = list(leading)
@@ -666,7 +666,7 @@ def _existing_channels(animation_prim, time_codes: np.ndarray) -> tuple[list[str
 def _write_weights(stage, skel_prim, names, weights, time_codes) -> tuple[str, bool]:
     from pxr import Sdf, UsdSkel, Vt
 
-    from .usdskel import read_skeleton
+    from vrz_cli.usd.skel import read_skeleton
 
     bound = _bound_animation(stage, skel_prim)
     defined = bound is None
@@ -701,7 +701,7 @@ def _write_weights(stage, skel_prim, names, weights, time_codes) -> tuple[str, b
 
 
 def _phone_visemes(utterance: Utterance) -> list[str]:
-    from .visemes import phone_class
+    from vrz_cli.speech.visemes import phone_class
 
     return ["+".join(phone_class(phone.symbol, utterance.phone_set).visemes) for phone in utterance.phones]
 
@@ -765,7 +765,7 @@ def write_speech(asset: Asset, utterance: Utterance, options: SpeechSyncOptions)
     """
     from pxr import UsdGeom
 
-    from .export_bvh import find_skeleton_prim
+    from vrz_cli.export_bvh import find_skeleton_prim
 
     started = time.perf_counter()
     skel_prim = find_skeleton_prim(asset)
@@ -848,7 +848,7 @@ def write_speech(asset: Asset, utterance: Utterance, options: SpeechSyncOptions)
 
 
 def _has_generated_face(stage) -> bool:
-    from .face import FACE_PRIM
+    from vrz_cli.speech.face import FACE_PRIM
 
     prim = stage.GetPrimAtPath(stage.GetDefaultPrim().GetPath().AppendChild(FACE_PRIM))
     return bool(prim) and bool(prim.GetCustomDataByKey("vrz:generatedFace"))
@@ -872,7 +872,7 @@ def speech_sync(asset_path: str | os.PathLike, output: str | os.PathLike,
     (an existing one only with ``options.force``). Returns what was written
     and how long each stage took.
     """
-    from .export_bvh import find_skeleton_prim
+    from vrz_cli.export_bvh import find_skeleton_prim
 
     started = time.perf_counter()
     source_root = Asset.resolve_root(asset_path)

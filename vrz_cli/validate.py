@@ -14,10 +14,10 @@ from pathlib import Path
 
 import numpy as np
 
-from . import hanim
-from .errors import VrzError
-from .schemas import ACTION_LINE, HANIM_HUMANOID_API, HANIM_SITE, MOTION_GRAPH, SPEECH, missing_schema_types
-from .stage import ENTITIES, Asset
+from vrz_cli.hanim import names as hanim
+from vrz_cli.errors import VrzError
+from vrz_cli.usd.schemas import ACTION_LINE, HANIM_HUMANOID_API, HANIM_SITE, MOTION_GRAPH, SPEECH, missing_schema_types
+from vrz_cli.usd.stage import ENTITIES, Asset
 
 logger = logging.getLogger(__name__)
 
@@ -63,7 +63,7 @@ def validate_path(path: str | os.PathLike) -> list[Finding]:
 
 # -- glTF ------------------------------------------------------------------------
 def validate_gltf_file(path: Path) -> list[Finding]:
-    from .gltf_validator import validate_gltf
+    from vrz_cli.io.gltf.validator import validate_gltf
 
     try:
         report = validate_gltf(path)

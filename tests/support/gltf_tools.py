@@ -23,7 +23,7 @@ from pathlib import Path
 from typing import Any
 
 from vrz_cli.errors import ExternalToolError, ValidationError
-from vrz_cli.gltf_validator import ValidatorReport, ValidatorUnavailableError, validate_gltf
+from vrz_cli.io.gltf.validator import ValidatorReport, ValidatorUnavailableError, validate_gltf
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
 LOADER_SOURCE = Path(__file__).resolve().parent / "tinygltf_load.cpp"

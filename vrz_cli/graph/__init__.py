@@ -1,0 +1,1 @@
+"""Motion graphs: features, transition costs, construction strategies, search."""

@@ -1,0 +1,1 @@
+"""H-Anim (ISO/IEC 19774): tables, names, presets, mapping files, reference skeletons."""

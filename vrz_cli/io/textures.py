@@ -1,0 +1,336 @@
+"""Texture images for USD: decoding, conversion to PNG/JPEG, downscaling and thumbnails.
+
+USD renderers (Storm, RenderMan, Omniverse …) read PNG and JPEG everywhere;
+glTF files may carry WebP (``EXT_texture_webp``), KTX2 (``KHR_texture_basisu``)
+or other formats. :func:`convert_for_usd` keeps PNG and JPEG byte for byte
+and converts anything else that OpenImageIO can read to PNG.
+
+Pixels are numpy arrays ``(height, width, channels)``, row 0 at the **top**
+of the image (the file order; glTF's UV origin is the top-left corner too),
+channels in file order (gray, gray+alpha, RGB or RGBA). Alpha is kept
+*unassociated* (straight, not premultiplied) on read and on write, so a PNG
+round trip is pixel-exact. OpenImageIO (``import OpenImageIO as oiio``) is
+imported lazily. Every file is written atomically (:mod:`vrz_cli.io.atomic`).
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from vrz_cli.io.atomic import atomic_output, write_bytes
+from vrz_cli.errors import BadDataError, UsageError
+
+logger = logging.getLogger(__name__)
+
+__all__ = [
+    "COLOR_SPACES",
+    "MIME_EXTENSIONS",
+    "convert_for_usd",
+    "read_image",
+    "sniff_mime_type",
+    "thumbnail",
+    "write_texture",
+]
+
+MIME_EXTENSIONS = {
+    "image/png": ".png",
+    "image/jpeg": ".jpg",
+    "image/webp": ".webp",
+    "image/ktx2": ".ktx2",
+    "image/vnd-ms.dds": ".dds",
+    "image/gif": ".gif",
+    "image/bmp": ".bmp",
+    "image/tiff": ".tif",
+    "image/x-exr": ".exr",
+    "image/vnd.radiance": ".hdr",
+}
+_USD_NATIVE = {"image/png": ".png", "image/jpeg": ".jpg"}
+_WRITE_EXTENSIONS = {".png": "png", ".jpg": "jpeg", ".jpeg": "jpeg"}
+# OpenImageIO colour-space names written into the file: "srgb" tags PNGs with
+# the sRGB chunk, "raw" writes no colour chunk (normal, roughness, data maps).
+COLOR_SPACES = {"srgb": "srgb_rec709_scene", "raw": "raw"}
+JPEG_QUALITY = 95
+
+
+def sniff_mime_type(image_bytes: bytes) -> str | None:
+    """The MIME type of an image from its first bytes, or None when unknown."""
+    head = bytes(image_bytes[:16])
+    if head.startswith(b"\x89PNG\r\n\x1a\n"):
+        return "image/png"
+    if head.startswith(b"\xff\xd8\xff"):
+        return "image/jpeg"
+    if head[:4] == b"RIFF" and head[8:12] == b"WEBP":
+        return "image/webp"
+    if head.startswith(b"\xabKTX 20\xbb\r\n\x1a\n"):
+        return "image/ktx2"
+    if head.startswith(b"DDS "):
+        return "image/vnd-ms.dds"
+    if head[:6] in (b"GIF87a", b"GIF89a"):
+        return "image/gif"
+    if head[:2] == b"BM":
+        return "image/bmp"
+    if head[:4] in (b"II*\x00", b"MM\x00*"):
+        return "image/tiff"
+    if head[:4] == b"\x76\x2f\x31\x01":
+        return "image/x-exr"
+    if head.startswith(b"#?RADIANCE") or head.startswith(b"#?RGBE"):
+        return "image/vnd.radiance"
+    return None
+
+
+def _oiio():
+    import OpenImageIO as oiio
+
+    return oiio
+
+
+def _read_file(path: Path, what: str, where: Path | None) -> tuple[np.ndarray, str]:
+    oiio = _oiio()
+    config = oiio.ImageSpec()
+    config.attribute("oiio:UnassociatedAlpha", 1)
+    image_input = oiio.ImageInput.open(str(path), config)
+    if image_input is None:
+        raise BadDataError(f"cannot decode image {what}: {oiio.geterror() or 'no reader for this format'}", where=where)
+    try:
+        spec = image_input.spec()
+        native = str(spec.format)
+        # 8- and 16-bit integer images keep their exact values; anything else
+        # (half, float, 32-bit) becomes float32.
+        wanted = {"uint8": "uint8", "uint16": "uint16"}.get(native, "float")
+        pixels = image_input.read_image(0, 0, 0, spec.nchannels, wanted)
+        format_name = image_input.format_name()
+        if pixels is None:
+            raise BadDataError(f"cannot decode image {what}: {image_input.geterror() or 'read failed'}", where=where)
+    finally:
+        image_input.close()
+    pixels = np.asarray(pixels)
+    if pixels.ndim == 2:
+        pixels = pixels[:, :, None]
+    return np.ascontiguousarray(pixels), format_name
+
+
+def read_image(image: bytes | str | os.PathLike, mime_type: str | None = None) -> tuple[np.ndarray, str]:
+    """Decode an image file or in-memory image bytes.
+
+    Returns ``(pixels, format_name)``: pixels ``(H, W, C)`` as uint8 or uint16
+    (the file's own integer values) or float32 (half/float formats); the
+    format name is OpenImageIO's (``"png"``, ``"jpeg"``, ``"webp"`` …). For
+    bytes, ``mime_type`` (as in glTF ``image.mimeType``) picks the decoder; it
+    is sniffed from the magic bytes when not given. Undecodable data raises
+    :class:`BadDataError`.
+    """
+    if isinstance(image, (str, os.PathLike)):
+        path = Path(image)
+        if not path.is_file():
+            raise UsageError(f"image file not found: {str(path)!r}", where=path)
+        return _read_file(path, repr(path.name), path)
+    image_bytes = bytes(image)
+    mime = mime_type or sniff_mime_type(image_bytes)
+    if mime is None:
+        raise BadDataError(f"unknown image format (first bytes {image_bytes[:8]!r}) and no MIME type given")
+    extension = MIME_EXTENSIONS.get(mime)
+    if extension is None:
+        raise BadDataError(f"unsupported image MIME type {mime!r}; known: {sorted(MIME_EXTENSIONS)!r}")
+    # OpenImageIO's Python binding reads files, not memory, and picks the
+    # reader by extension; a private temporary folder keeps that safe.
+    with tempfile.TemporaryDirectory(prefix="vrz-image-") as folder:
+        path = Path(folder) / f"image{extension}"
+        path.write_bytes(image_bytes)
+        # Errors name the data, not the temporary file that held it.
+        return _read_file(path, f"({mime}, {len(image_bytes)} bytes)", None)
+
+
+def _validated_pixels(pixels: np.ndarray) -> np.ndarray:
+    pixels = np.asarray(pixels)
+    if pixels.ndim == 2:
+        pixels = pixels[:, :, None]
+    if pixels.ndim != 3 or pixels.shape[0] < 1 or pixels.shape[1] < 1 or pixels.shape[2] not in (1, 2, 3, 4):
+        raise BadDataError(f"texture pixels must be (height, width, 1..4 channels), got shape {pixels.shape!r}")
+    if pixels.dtype.kind == "f":
+        if not np.all(np.isfinite(pixels)):
+            raise BadDataError("texture pixels contain NaN or infinite values")
+    elif pixels.dtype not in (np.uint8, np.uint16):
+        raise BadDataError(f"texture pixels must be uint8, uint16 or float, got {pixels.dtype!r}")
+    return np.ascontiguousarray(pixels)
+
+
+def write_texture(pixels: np.ndarray, path: str | os.PathLike, *, color_space: str = "srgb") -> Path:
+    """Write ``(H, W, C)`` pixels as PNG or JPEG, chosen by the extension, atomically.
+
+    PNG stores uint8 as 8-bit and uint16 as 16-bit, losslessly; float pixels
+    are clamped to [0, 1] and stored as 8-bit. JPEG (quality 95, no alpha)
+    stores 8-bit gray or RGB. ``color_space`` is ``"srgb"`` for colour maps or
+    ``"raw"`` for data maps (no colour chunk in the PNG). Same pixels give
+    byte-identical files.
+    """
+    path = Path(path)
+    extension = path.suffix.lower()
+    if extension not in _WRITE_EXTENSIONS:
+        raise UsageError(f"texture path must end in .png, .jpg or .jpeg, got {path.name!r}", where=path)
+    if color_space not in COLOR_SPACES:
+        raise UsageError(f"color_space must be one of {sorted(COLOR_SPACES)!r}, got {color_space!r}")
+    pixels = _validated_pixels(pixels)
+    if pixels.dtype.kind == "f":
+        pixels = np.round(np.clip(pixels, 0.0, 1.0) * 255.0).astype(np.uint8)
+    file_format = _WRITE_EXTENSIONS[extension]
+    if file_format == "jpeg":
+        if pixels.shape[2] in (2, 4):
+            raise UsageError(f"JPEG cannot store alpha; {pixels.shape[2]}-channel pixels need a .png path", where=path)
+        if pixels.dtype != np.uint8:
+            raise UsageError(f"JPEG stores 8 bits per channel; {pixels.dtype} pixels need a .png path", where=path)
+    oiio = _oiio()
+    height, width, channels = pixels.shape
+    spec = oiio.ImageSpec(width, height, channels, "uint8" if pixels.dtype == np.uint8 else "uint16")
+    spec.attribute("oiio:UnassociatedAlpha", 1)
+    spec.attribute("oiio:ColorSpace", COLOR_SPACES[color_space])
+    if file_format == "jpeg":
+        spec.attribute("Compression", f"jpeg:{JPEG_QUALITY}")
+    with atomic_output(path) as temporary:
+        output = oiio.ImageOutput.create(str(temporary))
+        if output is None or not output.open(str(temporary), spec):
+            message = (output.geterror() if output is not None else "") or oiio.geterror()
+            raise BadDataError(f"cannot write texture: {message}", where=path)
+        written = output.write_image(pixels)
+        message = output.geterror()
+        output.close()
+        if not written:
+            raise BadDataError(f"cannot write texture: {message}", where=path)
+    return path
+
+
+def _fit_size(width: int, height: int, max_size: int) -> tuple[int, int]:
+    """Dimensions with the longer side ``max_size`` and the aspect ratio kept (each side >= 1)."""
+    scale = max_size / max(width, height)
+    return max(1, round(width * scale)), max(1, round(height * scale))
+
+
+def _lanczos_taps(source_size: int, target_size: int) -> tuple[np.ndarray, np.ndarray]:
+    """Source indices and normalised weights (target, taps) of a Lanczos-3 resampling along one axis.
+
+    When shrinking, the kernel is stretched by the shrink factor so it also
+    low-pass filters (no aliasing); pixel centres sit at ``i + 0.5``.
+    """
+    scale = source_size / target_size
+    stretch = max(scale, 1.0)
+    support = 3.0 * stretch
+    centres = (np.arange(target_size) + 0.5) * scale - 0.5
+    taps = int(np.ceil(support)) * 2 + 1
+    first = np.floor(centres - support).astype(np.int64) + 1
+    indices = first[:, None] + np.arange(taps)
+    distance = (indices - centres[:, None]) / stretch
+    weights = np.where(np.abs(distance) < 3.0, np.sinc(distance) * np.sinc(distance / 3.0), 0.0)
+    weights /= weights.sum(axis=1, keepdims=True)
+    return np.clip(indices, 0, source_size - 1), weights.astype(np.float32)
+
+
+def _resample_axis(pixels: np.ndarray, target_size: int, axis: int) -> np.ndarray:
+    indices, weights = _lanczos_taps(pixels.shape[axis], target_size)
+    moved = np.moveaxis(pixels, axis, 0)
+    result = np.zeros((target_size, *moved.shape[1:]), dtype=np.float32)
+    # One pass per tap keeps memory at one output-sized array.
+    for tap in range(indices.shape[1]):
+        result += weights[:, tap].reshape(-1, *([1] * (moved.ndim - 1))) * moved[indices[:, tap]]
+    return np.moveaxis(result, 0, axis)
+
+
+def _resize(pixels: np.ndarray, width: int, height: int) -> np.ndarray:
+    """Resample with a separable Lanczos-3 filter (in the pixels' own encoding), keeping the dtype.
+
+    Colour is filtered as stored (sRGB-encoded values, straight alpha), the
+    usual choice for texture mip levels of 8-bit maps.
+    """
+    working = pixels.astype(np.float32)
+    if height != pixels.shape[0]:
+        working = _resample_axis(working, height, 0)
+    if width != pixels.shape[1]:
+        working = _resample_axis(working, width, 1)
+    if pixels.dtype.kind == "f":
+        return np.ascontiguousarray(working)
+    limit = np.iinfo(pixels.dtype).max
+    return np.ascontiguousarray(np.clip(np.round(working), 0, limit).astype(pixels.dtype))
+
+
+def _check_name(name: str) -> None:
+    if not name or name in (".", "..") or "/" in name or "\\" in name or "\0" in name:
+        raise UsageError(f"texture name must be a plain file name without extension, got {name!r}")
+
+
+def convert_for_usd(
+    image_bytes: bytes,
+    mime: str | None,
+    out_dir: str | os.PathLike,
+    name: str,
+    *,
+    max_size: int | None = None,
+    color_space: str = "srgb",
+) -> Path:
+    """Store one texture as ``out_dir/name.png`` or ``out_dir/name.jpg`` for a USD stage.
+
+    PNG and JPEG are copied byte for byte unless ``max_size`` (pixels) is set
+    and the longer side exceeds it; then they are resampled (Lanczos-3, aspect
+    ratio kept) and written in their own format. Every other format
+    (``image/webp``, KTX2 or DDS where OpenImageIO reads them …) is decoded and
+    written as PNG, downscaled the same way. ``mime`` may be None (sniffed).
+    ``color_space`` (``"srgb"`` / ``"raw"``) tags converted PNGs. Returns the
+    path written.
+    """
+    _check_name(name)
+    if max_size is not None and (isinstance(max_size, bool) or not isinstance(max_size, int) or max_size < 1):
+        raise UsageError(f"max_size must be a positive number of pixels, got {max_size!r}")
+    image_bytes = bytes(image_bytes)
+    sniffed = sniff_mime_type(image_bytes)
+    mime = mime or sniffed
+    if mime is None:
+        raise BadDataError(f"texture {name!r}: unknown image format (first bytes {image_bytes[:8]!r}) and no MIME type")
+    if sniffed is not None and sniffed != mime:
+        logger.warning("texture %r: declared %s but the bytes are %s; using %s", name, mime, sniffed, sniffed)
+        mime = sniffed
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    if mime in _USD_NATIVE:
+        target = out_dir / f"{name}{_USD_NATIVE[mime]}"
+        if max_size is None:
+            return write_bytes(target, image_bytes)
+        pixels, _ = read_image(image_bytes, mime)
+        height, width = pixels.shape[:2]
+        if max(width, height) <= max_size:
+            return write_bytes(target, image_bytes)
+        new_width, new_height = _fit_size(width, height, max_size)
+        logger.info("texture %r: %dx%d downscaled to %dx%d", name, width, height, new_width, new_height)
+        return write_texture(_resize(pixels, new_width, new_height), target, color_space=color_space)
+    pixels, format_name = read_image(image_bytes, mime)
+    height, width = pixels.shape[:2]
+    if max_size is not None and max(width, height) > max_size:
+        new_width, new_height = _fit_size(width, height, max_size)
+        logger.info("texture %r: %dx%d %s downscaled to %dx%d PNG", name, width, height, format_name, new_width, new_height)
+        pixels = _resize(pixels, new_width, new_height)
+    if pixels.dtype.kind == "f":
+        # HDR sources: PNG has no float storage, 16 bits keep the most.
+        pixels = np.round(np.clip(pixels, 0.0, 1.0) * 65535.0).astype(np.uint16)
+    return write_texture(pixels, out_dir / f"{name}.png", color_space=color_space)
+
+
+def thumbnail(path: str | os.PathLike, out_path: str | os.PathLike, size: int = 128) -> Path:
+    """A preview of the image at ``path`` whose longer side is ``size`` pixels (never enlarged).
+
+    Written as PNG or JPEG by ``out_path``'s extension; alpha is dropped for
+    JPEG and 16-bit values are reduced to 8 bits.
+    """
+    if isinstance(size, bool) or not isinstance(size, int) or size < 1:
+        raise UsageError(f"thumbnail size must be a positive number of pixels, got {size!r}")
+    pixels, _ = read_image(path)
+    height, width = pixels.shape[:2]
+    if max(width, height) > size:
+        pixels = _resize(pixels, *_fit_size(width, height, size))
+    if pixels.dtype == np.uint16:
+        pixels = np.round(pixels.astype(np.float64) / 257.0).astype(np.uint8)
+    elif pixels.dtype.kind == "f":
+        pixels = np.round(np.clip(pixels, 0.0, 1.0) * 255.0).astype(np.uint8)
+    if Path(out_path).suffix.lower() in (".jpg", ".jpeg") and pixels.shape[2] in (2, 4):
+        pixels = pixels[:, :, : pixels.shape[2] - 1]
+    return write_texture(pixels, out_path)

@@ -1,0 +1,1 @@
+"""Speech: text-to-speech engines, alignment, visemes, coarticulation, face geometry."""

@@ -1,0 +1,1 @@
+"""The only code that imports pxr: the layered asset, schemas, UsdSkel, checks."""
