@@ -123,7 +123,8 @@ def bench_lods(repeat: int) -> list[dict]:
     import logging
 
     import vrz_cli  # noqa: F401
-    from vrz_cli.import_character import _lod_mesh, read_character
+    from vrz_cli.core.mesh import decimated
+    from vrz_cli.io.gltf.character import read_character
     from vrz_cli.core.lod import hausdorff_distance
 
     logging.getLogger("vrz_cli").setLevel(logging.ERROR)
@@ -137,7 +138,7 @@ def bench_lods(repeat: int) -> list[dict]:
 
             def build():
                 kept.clear()
-                kept.extend(_lod_mesh(mesh, ratio, 8, measure=False)[0] for mesh in meshes)
+                kept.extend(decimated(mesh, ratio, 8, measure=False)[0] for mesh in meshes)
 
             def measure():
                 return max(hausdorff_distance(mesh.points, mesh.triangles, reduced.points, reduced.triangles, samples=10_000)

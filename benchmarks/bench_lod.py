@@ -37,7 +37,7 @@ sys.path.insert(0, str(REPO))
 from vrz_cli.core import lod
 from vrz_cli.io.gltf import meshopt
 from vrz_cli.core import skinning # noqa: E402
-from vrz_cli.io.gltf.codec import accessor_array, read_gltf  # noqa: E402
+from vrz_cli.io.gltf.read import accessor_array, read_gltf  # noqa: E402
 from machine import machine_details  # noqa: E402  (benchmarks/machine.py)
 
 RATIOS = (0.5, 0.25, 0.1)

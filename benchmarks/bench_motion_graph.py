@@ -1,4 +1,4 @@
-"""Benchmark of motion-graph construction and search (``vrz_cli.graph.motion_graph``).
+"""Benchmark of motion-graph construction and search (``vrz_cli.graph``).
 
 Run from the repository root::
 
@@ -49,8 +49,8 @@ REPO = Path(__file__).resolve().parent.parent
 DATA = REPO.parent / "shared" / "data" / "bvh" / "cmu16"
 sys.path.insert(0, str(REPO))
 
-from vrz_cli.graph import motion_graph as mg # noqa: E402
-from vrz_cli.graph import search # noqa: E402
+from vrz_cli import graph as mg  # noqa: E402
+from vrz_cli import graph as search  # noqa: E402  (queries and evaluation)
 from machine import machine_details  # noqa: E402  (benchmarks/machine.py)
 
 STYLES = {"16_23": "walk", "16_27": "walk", "16_34": "walk", "16_41": "run", "16_43": "run", "16_50": "run", "16_57": "run"}

@@ -32,9 +32,9 @@ def main() -> None:
     parser.add_argument("--targets", nargs="*", type=Path, default=[])
     arguments = parser.parse_args()
     import vrz_cli  # noqa: F401
-    from vrz_cli.export_bvh import find_skeleton_prim
+    from vrz_cli.usd.skel import find_skeleton_prim
     from vrz_cli.import_bvh import ImportBvhOptions, import_bvh
-    from vrz_cli.hanim.reference import ReferenceOptions, write_reference_skeleton
+    from vrz_cli.hanim_skeleton import HanimSkeletonOptions, hanim_skeleton
     from vrz_cli.retarget import RetargetOptions, retarget
     from vrz_cli.usd.stage import Asset
 
@@ -42,8 +42,8 @@ def main() -> None:
         scratch = Path(folder)
         source = import_bvh(DATA / "01_01.bvh", scratch, ImportBvhOptions(skin=None)).asset_path.parent
         targets = {
-            "H-Anim LOA-1": write_reference_skeleton(scratch / "loa1", ReferenceOptions(loa=1, skin=None, time_codes_per_second=120)).asset_path.parent,
-            "H-Anim LOA-2": write_reference_skeleton(scratch / "loa2", ReferenceOptions(loa=2, skin=None, time_codes_per_second=120)).asset_path.parent,
+            "H-Anim LOA-1": hanim_skeleton(scratch / "loa1", HanimSkeletonOptions(loa=1, skin=None, time_codes_per_second=120)).asset_path.parent,
+            "H-Anim LOA-2": hanim_skeleton(scratch / "loa2", HanimSkeletonOptions(loa=2, skin=None, time_codes_per_second=120)).asset_path.parent,
             "CMU 3dsMax 131_01": import_bvh(DATA / "131_01.bvh", scratch, ImportBvhOptions(skin=None)).asset_path.parent,
         }
         targets.update({path.name: path for path in arguments.targets})

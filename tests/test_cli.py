@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 
+import pytest
 from click.testing import CliRunner
 
 from conftest import BVH_DIR
@@ -136,3 +137,78 @@ def test_demo_writes_and_validates(tmp_path):
     assert "glTF-Validator: 0 errors" in result.stdout
     assert "validated" in result.stdout and "1 errors" not in result.stdout
     assert list((tmp_path / "demo").glob("*.glb"))
+
+
+def test_internal_error_has_its_own_exit_code(tmp_path, monkeypatch):
+    """A bug (any non-VrzError exception) exits 3, not 1 like bad data, with one line that asks for --debug."""
+    import vrz_cli.export_bvh as export_bvh_module
+
+    assert run("import-bvh", str(BVH_DIR / "35_17.bvh"), "-o", str(tmp_path), "--skin", "none").exit_code == 0
+
+    def broken(*args, **kwargs):
+        raise ZeroDivisionError("division by zero")
+
+    monkeypatch.setattr(export_bvh_module, "export_bvh", broken)
+    result = run("export-bvh", str(tmp_path / "35_17"), "-o", str(tmp_path / "x.bvh"))
+    assert result.exit_code == 3
+    line = _single_error_line(result, "export-bvh")
+    assert "internal error: ZeroDivisionError" in line and line.endswith("(rerun with --debug)")
+
+
+def test_output_exists_is_usage_error_naming_the_flag(tmp_path):
+    """An existing output is exit 2 in every step; the library names ``force``, the CLI shows ``--force``."""
+    from vrz_cli.errors import UsageError
+    from vrz_cli.hanim_skeleton import HanimSkeletonOptions, hanim_skeleton
+
+    assert run("hanim", "skeleton", "-o", str(tmp_path / "ref")).exit_code == 0
+    with pytest.raises(UsageError) as raised:
+        hanim_skeleton(tmp_path / "ref", HanimSkeletonOptions())
+    assert "force=True" in str(raised.value) and "--force" not in str(raised.value)
+    assert raised.value.exit_code == 2
+    assert run("import-bvh", str(BVH_DIR / "35_17.bvh"), "-o", str(tmp_path), "--skin", "none").exit_code == 0
+    (tmp_path / "taken").mkdir()
+    for args in (("hanim", "skeleton", "-o", str(tmp_path / "ref")),
+                 ("retarget", str(tmp_path / "35_17"), "--to", str(tmp_path / "ref"), "-o", str(tmp_path / "taken"))):
+        result = run(*args)
+        assert result.exit_code == 2, result.stderr
+        assert "(use --force to replace it)" in _single_error_line(result, " ".join(args[:2]) if args[0] == "hanim" else args[0])
+
+
+def test_library_parameter_names_become_flags(tmp_path):
+    """``layer_format`` in a library message reads ``--format`` on the command line."""
+    from vrz_cli.errors import UsageError
+    from vrz_cli.import_bvh import ImportBvhOptions, import_bvh
+
+    with pytest.raises(UsageError) as raised:
+        import_bvh(BVH_DIR / "35_17.bvh", tmp_path, ImportBvhOptions(layer_format="usdz"))
+    assert str(raised.value).startswith("layer_format must be usda, usdc or auto")
+    from vrz_cli.cli import cli_message
+
+    assert cli_message(raised.value, ["import-bvh"]).startswith("--format must be usda, usdc or auto")
+
+
+def test_permission_denied_is_usage_error(tmp_path, monkeypatch):
+    import vrz_cli.export_bvh as export_bvh_module
+
+    def denied(*args, **kwargs):
+        raise PermissionError(13, "Permission denied", str(tmp_path / "x.bvh"))
+
+    monkeypatch.setattr(export_bvh_module, "export_bvh", denied)
+    assert run("import-bvh", str(BVH_DIR / "35_17.bvh"), "-o", str(tmp_path), "--skin", "none").exit_code == 0
+    result = run("export-bvh", str(tmp_path / "35_17"), "-o", str(tmp_path / "x.bvh"))
+    assert result.exit_code == 2
+    assert "permission denied" in _single_error_line(result, "export-bvh")
+
+
+def test_flag_defaults_come_from_the_options():
+    """The CLI's defaults are the library's: one place sets each."""
+    import dataclasses
+
+    from vrz_cli.cli import import_bvh_command
+    from vrz_cli.import_bvh import ImportBvhOptions
+
+    defaults = {field.name: field.default for field in dataclasses.fields(ImportBvhOptions)}
+    params = {param.name: param.default for param in import_bvh_command.params}
+    for name in ("up_axis", "position_channels", "layer_format", "skin"):
+        assert name in params and name in defaults
+        assert params[name] == defaults[name], name

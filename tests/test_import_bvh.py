@@ -185,8 +185,7 @@ def test_units_and_scale_options(tmp_path):
 def test_z_up_conversion_rotates_the_motion(tmp_path):
     from pxr import Usd, UsdGeom
 
-    from vrz_cli.export_bvh import animation_in_skeleton_order
-    from vrz_cli.usd.skel import read_animation, read_skeleton
+    from vrz_cli.usd.skel import animation_in_skeleton_order, read_animation, read_skeleton
 
     def world(result):
         stage = Usd.Stage.Open(str(result.asset_path))

@@ -27,8 +27,10 @@ from support.gltf_tools import assert_valid_glb
 from vrz_cli.cli import cli
 from vrz_cli.errors import BadDataError, UsageError, VrzError
 from vrz_cli.export_gltf import ExportGltfOptions, export_gltf
-from vrz_cli.io.gltf.codec import GltfBuilder, accessor_array, encode_glb, read_glb, read_gltf
-from vrz_cli.import_character import ImportCharacterOptions, import_character, read_character
+from vrz_cli.io.gltf.read import accessor_array, read_glb, read_gltf
+from vrz_cli.io.gltf.write import GltfBuilder, encode_glb
+from vrz_cli.import_character import ImportCharacterOptions, import_character
+from vrz_cli.io.gltf.character import read_character
 from vrz_cli.usd.integument import gltf_to_st_transform, read_skinned_mesh, st_to_gltf_transform
 from vrz_cli.io.gltf.meshopt import decode_meshopt_document
 from vrz_cli.core.skeleton import local_to_world_matrices, trs_matrices
@@ -182,7 +184,7 @@ class GltfReference:
 def asset_state(asset_path):
     from pxr import Usd, UsdGeom, UsdSkel
 
-    from vrz_cli.usd.skel import _column_matrices
+    from vrz_cli.usd.skel import column_matrices
 
     stage = Usd.Stage.Open(str(Path(asset_path) / f"{Path(asset_path).name}.usda"))
     root = stage.GetDefaultPrim().GetPath()
@@ -195,8 +197,8 @@ def asset_state(asset_path):
         "root": root,
         "tokens": tokens,
         "parents": np.array(UsdSkel.Topology(tokens).GetParentIndices()),
-        "bind": _column_matrices(skel.GetBindTransformsAttr().Get()),
-        "rest": _column_matrices(skel.GetRestTransformsAttr().Get()),
+        "bind": column_matrices(skel.GetBindTransformsAttr().Get()),
+        "rest": column_matrices(skel.GetRestTransformsAttr().Get()),
         "meshes": meshes,
         "clips": clips,
     }
@@ -219,9 +221,10 @@ def asset_points(state, clip, frame):
     for name, (prim, mesh) in state["meshes"].items():
         points = mesh.points
         if mesh.blend_shape_count:
-            defaults = mesh.default_blend_shape_weights if mesh.default_blend_shape_weights is not None else np.zeros(mesh.blend_shape_count)
+            shapes = mesh.blend_shapes
+            defaults = shapes.default_weights if shapes.default_weights is not None else np.zeros(shapes.count)
             weights = np.array([shape_weights.get(token, default) for token, default in zip(mesh.blend_shape_names, defaults)])
-            points = apply_blend_shapes(points, mesh.blend_shape_offsets, weights)
+            points = apply_blend_shapes(points, shapes.offsets, weights)
         result[name] = (prim.GetCustomDataByKey("vrz:sourceNode"), skin_points(points, mesh.joint_indices, mesh.joint_weights, matrices))
     return result
 
@@ -309,8 +312,8 @@ def test_import_validates_and_round_trips_through_glb(path, imported):
         assert len(other.points) == len(mesh.points)
         assert other.blend_shape_count == mesh.blend_shape_count
         if mesh.blend_shape_count:
-            assert other.blend_shape_source_names == mesh.blend_shape_source_names
-            assert np.abs(other.blend_shape_offsets - mesh.blend_shape_offsets).max() <= 1e-6 * max(1.0, np.abs(mesh.points).max())
+            assert other.blend_shapes.source_names == mesh.blend_shapes.source_names
+            assert np.abs(other.blend_shapes.offsets - mesh.blend_shapes.offsets).max() <= 1e-6 * max(1.0, np.abs(mesh.points).max())
         for material, other_material in zip(mesh.materials, other.materials):
             for slot, texture in material.textures().items():
                 pixels, _ = read_image(texture.resolved_path)
@@ -361,7 +364,7 @@ def test_robot_two_skins_one_skeleton_armature_scale_pushed_and_rigid_meshes(imp
     rigid = [mesh for _, mesh in state["meshes"].values() if mesh.joint_indices.shape[1] == 1]
     assert len(rigid) == 12 and all(np.all(mesh.joint_weights == 1.0) for mesh in rigid)
     head = state["meshes"]["Head"][1]
-    assert head.blend_shape_source_names == ("Angry", "Surprised", "Sad") and len(head.materials) == 3
+    assert head.blend_shapes.source_names == ("Angry", "Surprised", "Sad") and len(head.materials) == 3
 
 
 def test_valid_avatar_meshopt_quantized_webp_and_rocketbox_visemes(imported):

@@ -12,13 +12,12 @@ from click.testing import CliRunner
 from conftest import BVH_DIR
 from vrz_cli.cli import cli
 from vrz_cli.errors import BadDataError, UsageError
-from vrz_cli.export_bvh import animation_in_skeleton_order, find_clip, find_skeleton_prim
 from vrz_cli.import_bvh import ImportBvhOptions, import_bvh
-from vrz_cli.hanim.reference import ReferenceOptions, write_reference_skeleton
+from vrz_cli.hanim_skeleton import HanimSkeletonOptions, hanim_skeleton
 from vrz_cli.retarget import RetargetOptions, retarget
 from vrz_cli.core.skeleton import forward_kinematics
 from vrz_cli.usd.stage import Asset
-from vrz_cli.usd.skel import read_animation, read_skeleton
+from vrz_cli.usd.skel import animation_in_skeleton_order, find_clip, find_skeleton_prim, read_animation, read_skeleton
 
 WALKS = ["35_01_first210.bvh", "cmu16/16_23.bvh", "cmu16/16_27.bvh", "cmu16/16_34.bvh"]
 
@@ -28,8 +27,8 @@ def assets(tmp_path_factory):
     folder = tmp_path_factory.mktemp("retarget")
     for name in ("35_17.bvh", "131_01.bvh", *WALKS):
         import_bvh(BVH_DIR / name, folder, ImportBvhOptions(skin=None))
-    write_reference_skeleton(folder / "loa1", ReferenceOptions(loa=1, skin=None))
-    write_reference_skeleton(folder / "loa2", ReferenceOptions(loa=2, skin=None))
+    hanim_skeleton(folder / "loa1", HanimSkeletonOptions(loa=1, skin=None))
+    hanim_skeleton(folder / "loa2", HanimSkeletonOptions(loa=2, skin=None))
     return folder
 
 
@@ -48,6 +47,7 @@ def test_foot_slip_after_cleanup_on_walks(walk, assets, tmp_path):
     stem = walk.rsplit("/", 1)[-1][:-4]
     result = retarget(assets / stem, assets / "loa1", tmp_path / "out", RetargetOptions(report=True))
     clip = result.report["clips"][0]
+    assert set(clip["foot_slip"]) == {"left", "right"}, "both feet detected and measured"
     for side, slip in clip["foot_slip"].items():
         assert slip["contact_frames"] > 10, f"{side}: no contacts detected"
         assert slip["target_after_mps"] <= max(0.02, 0.2 * slip["source_mps"]), (side, slip)
@@ -147,6 +147,7 @@ def test_walk_onto_glTF_and_VRM_characters(character, assets, tmp_path):
     result = retarget(assets / "35_01_first210", target, out, RetargetOptions(report=True))
     clip = result.report["clips"][0]
     assert clip["bone_length_error_m"] < 1e-6
+    assert set(clip["foot_slip"]) == {"left", "right"}, "both feet detected and measured"
     for side, slip in clip["foot_slip"].items():
         assert slip["target_after_mps"] <= max(0.02, 0.2 * slip["source_mps"]), (side, slip)
     glb = tmp_path / "playing.glb"
@@ -166,6 +167,7 @@ def test_cesium_man_with_the_shipped_naming_map(assets, tmp_path):
     result = retarget(assets / "35_01_first210", target, tmp_path / "out", RetargetOptions(report=True))
     clip = result.report["clips"][0]
     assert clip["unmapped_target_joints"] == ["node12"]
+    assert set(clip["foot_slip"]) == {"left", "right"}, "both feet detected and measured"
     for side, slip in clip["foot_slip"].items():
         assert slip["target_after_mps"] <= max(0.02, 0.2 * slip["source_mps"]), (side, slip)
 

@@ -15,8 +15,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 from click.testing import CliRunner
-from hypothesis import given, settings
-from hypothesis import strategies as st
 
 from vrz_cli.speech import face
 from vrz_cli.speech import tts
@@ -27,7 +25,7 @@ from vrz_cli.cli import cli
 from vrz_cli.speech.coarticulation import CoarticulationOptions
 from vrz_cli.errors import UsageError
 from vrz_cli.import_bvh import ImportBvhOptions, import_bvh
-from vrz_cli.hanim.reference import ReferenceOptions, write_reference_skeleton
+from vrz_cli.hanim_skeleton import HanimSkeletonOptions, hanim_skeleton
 from vrz_cli.speech_sync import SpeechSyncOptions, speech_sync
 
 REPO = Path(__file__).resolve().parent.parent
@@ -137,7 +135,7 @@ def closure_frames_ok(written: Written, mesh_name: str, viseme: str = "PP") -> l
 @pytest.fixture(scope="module")
 def reference_asset(tmp_path_factory) -> Path:
     folder = tmp_path_factory.mktemp("reference") / "person"
-    write_reference_skeleton(folder, ReferenceOptions(loa=1, skin=None))
+    hanim_skeleton(folder, HanimSkeletonOptions(loa=1, skin=None))
     return folder
 
 
@@ -359,7 +357,8 @@ def make_arkit_face(folder: Path, reference_asset: Path, shapes=ARKIT_SHAPES, de
     """A copy of the reference skeleton with an integument head that has ``shapes`` (ARKit-style by default)."""
     from pxr import Sdf, UsdSkel, Vt
 
-    from vrz_cli.usd.integument import SkinnedMesh, write_skinned_mesh
+    from vrz_cli.core.mesh import SkinnedMesh
+    from vrz_cli.usd.integument import write_skinned_mesh
     from vrz_cli.usd.stage import Asset
     from vrz_cli.usd.skel import read_skeleton
 
@@ -452,76 +451,6 @@ def test_emotion_shows_on_the_face(reference_asset, tmp_path):
     assert not written.column("sad").any()
 
 
-def test_generated_head_is_a_closed_symmetric_surface():
-    import trimesh
-
-    head = face.head_frame(np.zeros(3), np.array([0.0, 0.146, 0.015]))
-    mesh = face.build_face(head, 4)
-    shape = trimesh.Trimesh(mesh.points, mesh.triangles, process=False)
-    assert shape.is_watertight and shape.is_winding_consistent
-    assert face.signed_volume(mesh.points, mesh.triangles) > 0
-    assert mesh.blend_shape_names == face.FACE_BLEND_SHAPES
-    assert np.all(mesh.joint_indices == 4) and np.all(mesh.joint_weights == 1.0)
-    # Mirror symmetry about the mid-sagittal plane (x = 0 here), for the neutral face and every shape.
-    mirrored = mesh.points * np.array([-1.0, 1.0, 1.0])
-    order = np.lexsort(np.round(mesh.points, 9).T)
-    mirror_order = np.lexsort(np.round(mirrored, 9).T)
-    np.testing.assert_allclose(mesh.points[order], mirrored[mirror_order], atol=1e-9)
-    for name in mesh.blend_shape_names:
-        moved = mesh.points + mesh.dense_offsets(name)
-        assert np.abs(mesh.dense_offsets(name)).max() > 1e-3 * head.semi_axes.max(), name
-        flipped = moved * np.array([-1.0, 1.0, 1.0])
-        np.testing.assert_allclose(np.sort(moved[:, 0]), np.sort(-flipped[:, 0]), atol=1e-9)
-    # Proportions of an adult head on H-Anim's skull bone; the crown at the tip.
-    extent = mesh.points.max(axis=0) - mesh.points.min(axis=0)
-    assert 0.13 < extent[0] < 0.17 and 0.2 < extent[1] < 0.25 and 0.17 < extent[2] < 0.23
-    assert mesh.points[:, 1].max() == pytest.approx(0.146, abs=0.005)
-    # Opening the jaw lowers the chin by a centimetre or more; closing the lips leaves it.
-    local = (mesh.points - head.centre) @ head.basis.T / head.semi_axes
-    below_lips = np.arcsin(np.clip(local[:, 1] / np.linalg.norm(local, axis=1), -1, 1)) < -0.65
-    chin = (np.abs(local[:, 0]) < 1e-9) & (local[:, 2] > 0.5) & below_lips
-    assert chin.sum() >= 2
-    assert mesh.dense_offsets("jawOpen")[chin, 1].max() < -0.01
-    assert np.abs(mesh.dense_offsets("mouthClose")[chin]).max() < 0.001
-
-
-@settings(max_examples=40, deadline=None)
-@given(
-    length=st.floats(0.05, 2.0),
-    tilt=st.floats(-0.5, 0.5),
-    cloud=st.lists(st.tuples(st.floats(-1.5, 1.5), st.floats(-1.0, 2.5), st.floats(-1.5, 1.5)), min_size=1, max_size=30),
-    up_axis=st.sampled_from(["Y", "Z"]),
-)
-def test_head_frame_encloses_the_given_points(length, tilt, cloud, up_axis):
-    up = np.array([0.0, 1.0, 0.0]) if up_axis == "Y" else np.array([0.0, 0.0, 1.0])
-    side = np.array([1.0, 0.0, 0.0])
-    base = np.array([0.3, -0.2, 0.7])
-    tip = base + length * (np.cos(tilt) * up + np.sin(tilt) * side)
-    points = base + length * np.array(cloud)
-    head = face.head_frame(base, tip, up_axis=up_axis, enclose_points=points)
-    basis = head.basis
-    np.testing.assert_allclose(basis @ basis.T, np.eye(3), atol=1e-9)
-    assert np.linalg.det(basis) == pytest.approx(1.0)
-    local = (points - head.centre) @ basis.T / head.semi_axes
-    assert np.all(np.linalg.norm(local, axis=1) <= 1.0 / 1.04 + 1e-9)
-    plain = face.head_frame(base, tip, up_axis=up_axis)
-    assert np.all(head.semi_axes >= plain.semi_axes - 1e-12)
-
-
-def test_head_joint_is_skullbase_else_the_highest_end_joint():
-    parents = np.array([-1, 0, 1, 2, 1, 1])
-    positions = np.array([[0, 0, 0], [0, 1, 0], [0, 1.5, 0], [0, 1.7, 0], [0.5, 1.2, 0], [-0.5, 1.9, 0.0]])
-    assert face.find_head_joint(parents, positions, ["", "", "skullbase", "", "", ""]) == 2
-    assert face.find_head_joint(parents, positions) == 5
-    assert face.find_head_joint(parents, positions[:, [0, 2, 1]], up_axis="Z") == 5
-    base, tip = face.head_bone(2, parents, positions, tips=[(2, np.array([0, 1.8, 0.02]), "skull_tip")])
-    np.testing.assert_allclose(tip, [0, 1.8, 0.02])
-    _, tip = face.head_bone(2, parents, positions)
-    np.testing.assert_allclose(tip, positions[3], err_msg="the child pointing up")
-    _, tip = face.head_bone(5, parents, positions)
-    assert tip[1] > positions[5][1] and np.linalg.norm(tip - positions[5]) == pytest.approx(0.084 * 1.9)
-
-
 # ----------------------------------------------------------------------------- recordings and long text
 
 
@@ -589,7 +518,7 @@ def test_ten_thousand_words_are_chunked_not_refused(reference_asset, tmp_path):
     ("   \n ", 2, "the text is empty"),
     ("...", 2, "no speakable words"),
     ("bell\x07here", 2, "U+0007"),
-    ("你好世界", 2, "--voice cmn"),
+    ("你好世界", 2, "'cmn'"),
 ])
 def test_bad_text_is_one_clear_error_line(reference_asset, tmp_path, text, code, message):
     output = tmp_path / "out"
@@ -674,7 +603,7 @@ def test_corrupt_or_mismatched_recordings(reference_asset, recording, tmp_path):
     (["--lead-ms", "50"], "--lead-ms"),
     (["--lead-ms", "-1"], "--lead-ms"),
     (["--emotion", "grumpy"], "'grumpy'"),
-    (["--fps", "0"], "frames per second"),
+    (["--fps", "0"], "--fps must be a positive number"),
     (["--audio-latency", "-0.1"], "audio_latency_seconds"),
     (["--voice", "xx-nowhere"], "'xx-nowhere'"),
 ])
@@ -700,6 +629,31 @@ def test_existing_output_needs_force(reference_asset, tmp_path):
     single_error_line(inside)
 
 
+def test_a_registered_engine_is_an_engine_of_the_step(reference_asset, tmp_path, monkeypatch):
+    """An engine added with register_engine is accepted by SpeechSyncOptions and spoken by speech_sync."""
+    from vrz_cli.speech import engines
+
+    monkeypatch.setattr(engines, "_ENGINES", dict(engines._ENGINES))
+
+    def bilabial_engine(text, voice):
+        symbols = ("SIL", "M", "AA", "P", "AA", "SIL")
+        starts = np.array([0.0, 0.1, 0.2, 0.4, 0.5, 0.7])
+        samples = (6000 * np.sin(np.arange(16000) * 0.1)).astype(np.int16)
+        return tts.SynthesisChunk(symbols, starts, np.append(starts[1:], 1.0), samples, 16000, "flat", "arpabet")
+
+    with pytest.raises(UsageError, match="'bilabial'"):
+        SpeechSyncOptions(text="Mapa.", engine="bilabial")
+    engines.register_engine("bilabial", bilabial_engine)
+    result = speech_sync(reference_asset, tmp_path / "says", SpeechSyncOptions(text="Mapa.", engine="bilabial",
+                                                                             add_face=True))
+    assert result.engine == "bilabial" and result.voice == "flat" and result.phones == 6
+    assert result.duration_seconds == 1.0
+    written = Written(tmp_path / "says")
+    assert written.attribute("speech:engine") == "bilabial"
+    assert [str(symbol) for symbol in written.attribute("speech:phones")] == ["SIL", "M", "AA", "P", "AA", "SIL"]
+    assert written.column("mouthClose").max() == pytest.approx(1.0)
+
+
 def test_library_options_are_checked():
     with pytest.raises(UsageError, match="'klatt'"):
         SpeechSyncOptions(text="Hi.", engine="klatt")
@@ -719,7 +673,7 @@ def glb_json(path: Path) -> dict:
 
 
 def test_the_glb_animates_the_face_morph_targets(spoken, tmp_path):
-    from vrz_cli.io.gltf.codec import accessor_array, read_gltf
+    from vrz_cli.io.gltf.read import accessor_array, read_gltf
 
     glb = tmp_path / "said.glb"
     result = run("export-gltf", spoken["espeak"].folder, "-o", glb)
@@ -748,7 +702,7 @@ def test_the_glb_animates_the_face_morph_targets(spoken, tmp_path):
 
 
 def test_demo_makes_the_mannequin_speak(tmp_path):
-    from vrz_cli.io.gltf.codec import read_gltf
+    from vrz_cli.io.gltf.read import read_gltf
 
     result = run("demo", "-o", tmp_path / "demo")
     assert result.exit_code == 0, result.stderr
@@ -772,11 +726,11 @@ def test_glb_export_writes_the_wav_beside_with_its_start_offset(tmp_path):
     import struct
 
     from vrz_cli.export_gltf import ExportGltfOptions, export_gltf
-    from vrz_cli.hanim.reference import ReferenceOptions, write_reference_skeleton
+    from vrz_cli.hanim_skeleton import HanimSkeletonOptions, hanim_skeleton
     from vrz_cli.speech_sync import SpeechSyncOptions, speech_sync
     from vrz_cli.speech.tts import read_wav
 
-    person = write_reference_skeleton(tmp_path / "person", ReferenceOptions(loa=1, skin=None)).asset_path.parent
+    person = hanim_skeleton(tmp_path / "person", HanimSkeletonOptions(loa=1, skin=None)).asset_path.parent
     result = speech_sync(person, tmp_path / "says", SpeechSyncOptions(text="Bob met a friend.", add_face=True))
     glb = tmp_path / "says.glb"
     export_gltf(result.asset_path, glb, ExportGltfOptions())

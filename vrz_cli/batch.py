@@ -44,8 +44,14 @@ class BatchOptions:
     manifest: Path | None = None
 
 
+# A record's error text starts with this when the failure was a bug in vrz, not bad data.
+INTERNAL_ERROR_PREFIX = "internal error: "
+
+
 @dataclass
 class BatchSummary:
+    """``records``: one manifest record per input, sorted by input; ``manifest``: its path (None for one file)."""
+
     records: list[dict]
     manifest: Path | None
     elapsed_seconds: float
@@ -53,6 +59,23 @@ class BatchSummary:
     @property
     def failed(self) -> list[dict]:
         return [record for record in self.records if record["status"] == "error"]
+
+    @property
+    def internal_failures(self) -> list[dict]:
+        """Failed records whose cause was an internal error (a bug), not the file."""
+        return [record for record in self.failed if str(record["error"]).startswith(INTERNAL_ERROR_PREFIX)]
+
+    def summary_lines(self, *, force_hint: str = "force=True") -> list[str]:
+        """One line per converted or skipped input; ``force_hint`` names how to redo a skipped one."""
+        lines = []
+        for record in self.records:
+            if record["status"] == "ok":
+                outputs = ", ".join(record["outputs"])
+                lines.append(f"{record['input']}: {outputs} ({record['frames']} frames, {record['seconds']:.2f} s, "
+                             f"{record['convention'] or 'no preset'})")
+            elif record["status"] == "skipped":
+                lines.append(f"{record['input']}: skipped (output exists; {force_hint} to redo)")
+        return lines
 
 
 def collect_inputs(inputs: list[str | os.PathLike]) -> list[tuple[Path, Path]]:
@@ -99,7 +122,7 @@ def convert_one(path: str, folder: str, import_options: ImportBvhOptions, glb: b
         record.update(status="error", error=f"{error}")
     except Exception as error:  # one broken file must not stop a library conversion
         logger.debug("internal error on %s", path, exc_info=True)
-        record.update(status="error", error=f"internal error: {type(error).__name__}: {error} ({path})")
+        record.update(status="error", error=f"{INTERNAL_ERROR_PREFIX}{type(error).__name__}: {error} ({path})")
     record["elapsed"] = round(time.perf_counter() - started, 4)
     return record
 
@@ -186,7 +209,7 @@ def _execute_dask(pending, import_options: ImportBvhOptions, options: BatchOptio
     try:
         from distributed import Client, as_completed as dask_as_completed
     except ImportError:
-        raise UsageError("--scheduler needs Dask distributed: pip install 'dask[distributed]'") from None
+        raise UsageError("scheduler needs Dask distributed: pip install 'dask[distributed]'", parameters=("scheduler",)) from None
     try:
         client = Client(options.scheduler, timeout=30)
     except (OSError, TimeoutError) as error:

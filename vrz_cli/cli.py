@@ -1,25 +1,37 @@
 """The ``vrz`` command: thin click adapters over the library.
 
 Each command turns flags into an options dataclass and makes one library
-call. Errors from the library (:class:`vrz_cli.errors.VrzError`) and click's
-usage errors become one stderr line ``vrz <cmd>: error: <what> (<where>)``
-with exit code 1 (bad data) or 2 (bad usage); ``--debug`` shows tracebacks.
-The CLI owns stdout (results) and stderr (logging, progress bars).
+call; flag defaults and choice lists come from the step's ``Options``
+dataclass and the library's registries, and the command prints the result's
+``summary_lines()``. Errors from the library (:class:`vrz_cli.errors.VrzError`)
+and click's usage errors become one stderr line
+``vrz <cmd>: error: <what> (<where>)``, with the library parameters the
+message names (``force``) shown as this command's flags (``--force``). Exit
+codes are those of :mod:`vrz_cli.errors`: 1 bad data, 2 bad usage (also an
+existing output or a permission error), 3 an internal error;
+``--debug`` shows tracebacks. The CLI owns stdout (results) and stderr
+(logging, progress bars).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import logging
+import re
 import sys
 from pathlib import Path
 
 import click
 
-from vrz_cli import __version__
-from vrz_cli.errors import VrzError
-
-logger = logging.getLogger("vrz_cli")
+from vrz_cli import __version__, hanim
+from vrz_cli.core.mannequin import SKIN_MODES
+from vrz_cli.core.units import UNITS
+from vrz_cli.errors import EXIT_INTERNAL, EXIT_INTERRUPTED, EXIT_USAGE, VrzError
+from vrz_cli.export_bvh import UNIT_CHOICES, ExportBvhOptions
+from vrz_cli.import_bvh import POSITION_CHANNELS, UP_AXES, ImportBvhOptions
+from vrz_cli.usd.stage import MOTION_LAYER_FORMATS
+from vrz_cli.speech.engines import available_engines
 
 
 _NO_ARGS_HELP = getattr(click.exceptions, "NoArgsIsHelpError", ())
@@ -63,24 +75,41 @@ def _echo_json(value) -> None:
     click.echo(json.dumps(value, indent=2, sort_keys=True))
 
 
+def _echo_lines(lines) -> None:
+    for line in lines:
+        click.echo(line)
+
+
+def _default(options_class, name: str):
+    """The default of field ``name`` of an options dataclass: the one place it is set."""
+    for item in dataclasses.fields(options_class):
+        if item.name == name:
+            if item.default is not dataclasses.MISSING:
+                return item.default
+            return item.default_factory()
+    raise KeyError(f"{options_class.__name__} has no field {name!r}")
+
+
 # -- import-bvh ------------------------------------------------------------
 @cli.command("import-bvh")
 @click.argument("inputs", nargs=-1, required=True, type=click.Path(exists=True, path_type=Path))
 @click.option("-o", "--output", "output_dir", type=click.Path(path_type=Path), help="Output folder (one asset per file).")
 @click.option("--into", "into_asset", type=click.Path(exists=True, path_type=Path), help="Add the clips to this existing asset.")
-@click.option("--units", type=click.Choice(["auto", "m", "cm", "mm", "in", "cmu"]), default="auto", show_default=True)
+@click.option("--units", type=click.Choice(["auto", *UNITS]), default=_default(ImportBvhOptions, "units") or "auto",
+              show_default=True)
 @click.option("--scale", type=float, help="Metres per file unit (overrides --units).")
-@click.option("--up-axis", type=click.Choice(["Y", "Z"]), default="Y", show_default=True)
-@click.option("--position-channels", type=click.Choice(["replace", "add"]), default="replace", show_default=True,
-              help="Whether position channels replace the OFFSET (real data) or add to it.")
+@click.option("--up-axis", type=click.Choice(UP_AXES), default=_default(ImportBvhOptions, "up_axis"), show_default=True)
+@click.option("--position-channels", type=click.Choice(POSITION_CHANNELS), default=_default(ImportBvhOptions, "position_channels"),
+              show_default=True, help="Whether position channels replace the OFFSET (real data) or add to it.")
 @click.option("--lenient", is_flag=True, help="Truncate to the complete frames instead of failing on a frame count mismatch.")
-@click.option("--format", "layer_format", type=click.Choice(["auto", "usda", "usdc"]), default="auto", show_default=True,
-              help="Motion layer format; auto uses crate for large clips.")
-@click.option("--convention", type=click.Choice(["auto", "cmu-mb", "cmu-3dsmax", "biovision", "vrm", "mixamo"]),
+@click.option("--format", "layer_format", type=click.Choice(MOTION_LAYER_FORMATS), default=_default(ImportBvhOptions, "layer_format"),
+              show_default=True, help="Motion layer format; auto uses crate for large clips.")
+@click.option("--convention", type=click.Choice(["auto", *hanim.preset_names()]),
               default="auto", show_default=True, help="Joint naming preset for H-Anim names.")
 @click.option("--map", "mapping_file", type=click.Path(exists=True, dir_okay=False), help="TOML joint mapping file.")
-@click.option("--skin", type=click.Choice(["smooth", "rigid", "stitched", "none"]), default="smooth", show_default=True,
-              help="Generated mannequin skinning mode.")
+# The default mode first in --help, as before the list came from the library.
+@click.option("--skin", type=click.Choice([*sorted(SKIN_MODES, key=("smooth", "rigid", "stitched").index), "none"]),
+              default=_default(ImportBvhOptions, "skin") or "none", show_default=True, help="Generated mannequin skinning mode.")
 @click.option("--glb", is_flag=True, help="Also export a GLB beside each asset.")
 @click.option("--jobs", "-j", type=click.IntRange(min=1), default=1, show_default=True, help="Parallel processes for batches.")
 @click.option("--scheduler", help="Dask distributed scheduler address (tcp://HOST:PORT) to run the batch on.")
@@ -91,7 +120,7 @@ def import_bvh_command(inputs, output_dir, into_asset, units, scale, up_axis, po
     """Import BVH files (or folders of them) as layered USD humanoid assets."""
     from vrz_cli.batch import BatchOptions, run_batch
     from vrz_cli.errors import UsageError
-    from vrz_cli.import_bvh import ImportBvhOptions, add_bvh_clip
+    from vrz_cli.import_bvh import add_bvh_clip
 
     options = ImportBvhOptions(
         units=None if units == "auto" else units,
@@ -109,28 +138,20 @@ def import_bvh_command(inputs, output_dir, into_asset, units, scale, up_axis, po
         if output_dir is not None:
             raise UsageError("give -o or --into, not both")
         for path in inputs:
-            result = add_bvh_clip(path, into_asset, options)
-            click.echo(f"{result.asset_path}: added clip {result.clip} ({result.frames} frames, {result.seconds:.2f} s)")
+            _echo_lines(add_bvh_clip(path, into_asset, options).summary_lines())
         return
     if output_dir is None:
         raise UsageError("missing -o/--output")
     batch = BatchOptions(import_options=options, jobs=jobs, scheduler=scheduler, glb=glb, force=force,
                          manifest=manifest)
     summary = run_batch(list(inputs), output_dir, batch, progress=_progress_factory())
-    for record in summary.records:
-        if record["status"] == "ok":
-            outputs = ", ".join(record["outputs"])
-            click.echo(f"{record['input']}: {outputs} ({record['frames']} frames, {record['seconds']:.2f} s, "
-                       f"{record['convention'] or 'no preset'})")
-        elif record["status"] == "skipped":
-            click.echo(f"{record['input']}: skipped (output exists; --force to redo)")
+    _echo_lines(summary.summary_lines(force_hint="--force"))
     if summary.failed:
-        for record in summary.records:
-            if record["status"] == "error":
-                click.echo(f"vrz import-bvh: error: {record['error']}", err=True)
+        for record in summary.failed:
+            click.echo(f"vrz import-bvh: error: {record['error']}", err=True)
         if len(summary.records) > 1:
             click.echo(f"vrz import-bvh: {len(summary.failed)} of {len(summary.records)} files failed", err=True)
-        sys.exit(1)
+        sys.exit(EXIT_INTERNAL if summary.internal_failures else 1)
 
 
 def _progress_factory():
@@ -174,7 +195,7 @@ def _lod_ratios(text: str | None) -> tuple[float, ...]:
 @cli.command("import-character")
 @click.argument("input_path", metavar="FILE", type=click.Path(exists=True, dir_okay=False, path_type=Path))
 @click.option("-o", "--output", required=True, type=click.Path(path_type=Path), help="Asset folder to write.")
-@click.option("--convention", type=click.Choice(["auto", "cmu-mb", "cmu-3dsmax", "biovision", "vrm", "vrm0", "mixamo"]),
+@click.option("--convention", type=click.Choice(["auto", *hanim.preset_names()]),
               default="auto", show_default=True, help="Joint naming preset for H-Anim names (VRM files use their humanoid map).")
 @click.option("--map", "mapping_file", type=click.Path(exists=True, dir_okay=False), help="TOML joint mapping file.")
 @click.option("--max-texture", type=click.IntRange(min=1), help="Downscale textures larger than this many pixels.")
@@ -201,14 +222,8 @@ def import_character_command(input_path, output, convention, mapping_file, max_t
         force=force,
     )
     result = import_character(input_path, output, options)
-    click.echo(f"{result.asset_path}: {result.joints} joints, {result.meshes} meshes, {result.vertices} vertices, "
-               f"{result.triangles} triangles, {result.blend_shapes} blend shapes, {result.materials} materials, "
-               f"{result.textures} textures, {len(result.clips)} clips at {result.frames_per_second:g} fps; "
-               f"naming {result.convention or 'none'} ({result.hanim_mapped} H-Anim joints)"
-               + (f"; visemes from {', '.join(result.viseme_sets)}" if result.viseme_sets else ""))
-    for level in result.lods:
-        click.echo(f"  {level.name}: {level.triangles} of {level.source_triangles} triangles (ratio {level.ratio:g}), "
-                   f"Hausdorff distance {level.hausdorff:.4g} m")
+    for line in result.summary_lines():
+        click.echo(line)
 
 
 # -- export-bvh --------------------------------------------------------------
@@ -216,13 +231,12 @@ def import_character_command(input_path, output, convention, mapping_file, max_t
 @click.argument("asset", type=click.Path(exists=True, path_type=Path))
 @click.option("--clip", help="Clip (SkelAnimation) name; default: the bound one.")
 @click.option("-o", "--output", required=True, type=click.Path(dir_okay=False, path_type=Path))
-@click.option("--units", type=click.Choice(["source", "m", "cm", "mm", "in", "cmu"]), default="source", show_default=True)
+@click.option("--units", type=click.Choice(UNIT_CHOICES), default=_default(ExportBvhOptions, "units"), show_default=True)
 def export_bvh_command(asset, clip, output, units) -> None:
     """Write a clip of an asset back to BVH."""
-    from vrz_cli.export_bvh import ExportBvhOptions, export_bvh
+    from vrz_cli.export_bvh import export_bvh
 
-    result = export_bvh(asset, output, ExportBvhOptions(clip=clip, units=units))
-    click.echo(f"{output}: {result.frames} frames, {result.joints} joints")
+    _echo_lines(export_bvh(asset, output, ExportBvhOptions(clip=clip, units=units)).summary_lines())
 
 
 # -- export-gltf -------------------------------------------------------------
@@ -270,21 +284,7 @@ def retarget_command(source, target, mapping_file, clip, all_clips, ground_heigh
     result = retarget(source, target, output, RetargetOptions(clip=clip, all_clips=all_clips, mapping_file=mapping_file,
                                                               ground_height=ground_height, cleanup=not no_cleanup,
                                                               report=report, force=force))
-    for entry in result.report["clips"]:
-        click.echo(f"{result.asset_path}: clip {entry['clip']}_retargeted ({entry['frames']} frames, leg ratio {entry['leg_ratio']:.3f})")
-        if report:
-            for side, slip in sorted(entry["foot_slip"].items()):
-                click.echo(f"  {side} foot slip during contact: {slip['target_before_mps']:.4f} m/s before cleanup, "
-                           f"{slip['target_after_mps']:.4f} after (source {slip.get('source_mps', float('nan')):.4f})")
-            bones = entry["bone_length_error_m"]
-            bones_text = "bone lengths kept (error < 1e-9 m)" if bones < 1e-9 else f"bone length error {bones:.2e} m"
-            click.echo(f"  {bones_text}, end-effector error {entry['end_effector_error_per_leg_length']:.3f} leg lengths")
-    first = result.report["clips"][0] if result.report["clips"] else {}
-    unmapped = first.get("unmapped_target_joints", [])
-    ambiguous = first.get("ambiguous_target_joints", [])
-    click.echo(f"unmapped target joints ({len(unmapped)}): {', '.join(unmapped) or 'none'}")
-    if ambiguous:
-        click.echo(f"ambiguous target joints ({len(ambiguous)}): {', '.join(ambiguous)}")
+    _echo_lines(result.summary_lines())
 
 
 # -- validate ----------------------------------------------------------------
@@ -293,20 +293,15 @@ def retarget_command(source, target, mapping_file, clip, all_clips, ground_heigh
 @click.option("--json", "as_json", is_flag=True, help="Findings as JSON.")
 def validate_command(paths, as_json) -> None:
     """Validate assets, USD files and glTF/GLB files; exit 1 on errors."""
-    from vrz_cli.validate import validate_path
+    from vrz_cli.validate import validate
 
-    findings = []
-    for path in paths:
-        findings.extend(validate_path(path))
+    result = validate(paths)
     if as_json:
-        _echo_json([finding.to_dict() for finding in findings])
+        _echo_json([finding.to_dict() for finding in result.findings])
     else:
-        for finding in findings:
-            click.echo(str(finding))
-        errors = sum(1 for f in findings if f.severity == "error")
-        warnings = sum(1 for f in findings if f.severity == "warning")
-        click.echo(f"{len(paths)} checked: {errors} errors, {warnings} warnings", err=True)
-    if any(f.severity == "error" for f in findings):
+        _echo_lines(result.summary_lines())
+        click.echo(result.totals_line(), err=True)
+    if result.failed:
         sys.exit(1)
 
 
@@ -316,13 +311,13 @@ def validate_command(paths, as_json) -> None:
 @click.option("--json", "as_json", is_flag=True, help="Machine-readable summary.")
 def info_command(asset, as_json) -> None:
     """Summarise an asset: layers, joints, clips, blend shapes, sites, muscles."""
-    from vrz_cli.info import asset_info, format_info
+    from vrz_cli.info import info
 
-    summary = asset_info(asset)
+    result = info(asset)
     if as_json:
-        _echo_json(summary)
+        _echo_json(result.summary)
     else:
-        click.echo(format_info(summary))
+        _echo_lines(result.summary_lines())
 
 
 # -- hanim -----------------------------------------------------------------------
@@ -338,18 +333,17 @@ def hanim_group() -> None:
 @click.option("--force", is_flag=True)
 def hanim_skeleton_command(loa, output, skin, force) -> None:
     """Write an H-Anim reference skeleton (standard pose, adult proportions)."""
-    from vrz_cli.hanim.reference import ReferenceOptions, write_reference_skeleton
+    from vrz_cli.hanim_skeleton import HanimSkeletonOptions, hanim_skeleton
 
-    result = write_reference_skeleton(output, ReferenceOptions(loa=loa, skin=None if skin == "none" else skin, force=force))
-    click.echo(f"{result.asset_path}: H-Anim LOA-{loa}, {result.joints} joints, {result.sites} sites")
+    result = hanim_skeleton(output, HanimSkeletonOptions(loa=loa, skin=None if skin == "none" else skin, force=force))
+    for line in result.summary_lines():
+        click.echo(line)
 
 
 @hanim_group.command("joints")
 @click.option("--loa", type=click.IntRange(0, 4), default=1, show_default=True)
 def hanim_joints_command(loa) -> None:
     """List the joints of an LOA as joint : segment : parent."""
-    from vrz_cli.hanim import names as hanim
-
     for joint in hanim.joints(loa):
         click.echo(f"{joint.name} : {joint.segment} : {joint.parent or '-'}")
 
@@ -359,7 +353,7 @@ def hanim_joints_command(loa) -> None:
 @click.argument("asset", type=click.Path(exists=True, path_type=Path))
 @click.option("--text", help="What the character says.")
 @click.option("--text-file", type=click.Path(exists=True, dir_okay=False, path_type=Path), help="UTF-8 file with the text.")
-@click.option("--engine", type=click.Choice(["espeak", "festival", "festival-batch"]), default="espeak", show_default=True,
+@click.option("--engine", type=click.Choice(available_engines()), default="espeak", show_default=True,
               help="eSpeak NG in process, Festival's warm server, or a cold Festival per sentence.")
 @click.option("--voice", help="Engine voice (default: US English).")
 @click.option("--emotion", help="Blend an emotion in: happy, sad, angry, surprised or relaxed.")
@@ -400,12 +394,8 @@ def speech_sync_command(asset, text, text_file, engine, voice, emotion, audio, a
         force=force,
     )
     result = speech_sync(asset, output, options)
-    click.echo(f"{result.asset_path}: {result.words} words, {result.phones} phones, {result.duration_seconds:.2f} s of audio"
-               f" ({' '.join(filter(None, (result.engine, result.voice)))}); {result.frames} frames at {result.frames_per_second:g} fps on"
-               f" {result.animation_path}; {len(result.blend_shapes)} blend shapes"
-               + ("; added a face" if result.face_added else ""))
-    click.echo(f"{result.audio_path}: time codes {result.audio_start_time_code:g}-{result.end_time_code:g},"
-               f" visual offset {result.total_offset_seconds * 1000:.1f} ms")
+    for line in result.summary_lines():
+        click.echo(line)
 
 
 # -- motion graphs ---------------------------------------------------------------
@@ -434,7 +424,7 @@ def _seconds(text: str) -> float:
 def build_graph_command(assets, strategy, cycle, max_edges, threshold, blend, seed, labels, output, force) -> None:
     """Build a motion graph over every clip of ASSETS (one skeleton) into a new asset."""
     from vrz_cli.errors import UsageError
-    from vrz_cli.graph_steps import BuildGraphOptions, build_graph
+    from vrz_cli.build_graph import BuildGraphOptions, build_graph
 
     pairs = []
     for text in labels:
@@ -446,17 +436,8 @@ def build_graph_command(assets, strategy, cycle, max_edges, threshold, blend, se
                                 seed=seed, labels=tuple(pairs), force=force,
                                 **({} if threshold is None else {"threshold": threshold}))
     result = build_graph(assets, output, options)
-    candidates = ", ".join(f"{name} {count}" for name, count in result.candidates.items())
-    click.echo(f"{result.asset_path}: motion graph ({'+'.join(result.strategies)}) of {result.nodes} nodes and {result.edges} edges "
-               f"({result.transitions} transitions) over {len(result.clips)} clips, {result.clip_seconds:.2f} s")
-    click.echo(f"  candidates: {candidates}; {result.merged} proximal duplicates merged")
-    for clip, label, dropped in zip(result.clips, result.labels, result.dropped_frames):
-        click.echo(f"  clip {clip}: label {label}" + (", calibration frame 0 left out" if dropped else ""))
-    if result.pruned is not None:
-        pruned = result.pruned
-        click.echo(f"  pruned to the largest of {pruned.components} strongly connected components: removed {pruned.removed_nodes} nodes, "
-                   f"{pruned.removed_edges} edges ({pruned.removed_transitions} transitions), {pruned.removed_clip_seconds:.2f} s of clips"
-                   + (f"; clips without nodes: {', '.join(pruned.clips_without_nodes)}" if pruned.clips_without_nodes else ""))
+    for line in result.summary_lines():
+        click.echo(line)
 
 
 @cli.command("synth")
@@ -477,7 +458,7 @@ def synth_command(graph_asset, navigate, pose, style, start, xi, tolerance, dura
     import math
 
     from vrz_cli.errors import UsageError
-    from vrz_cli.graph_steps import SynthOptions, synth
+    from vrz_cli.synth import SynthOptions, synth
 
     goal = heading = None
     if navigate is not None:
@@ -492,11 +473,8 @@ def synth_command(graph_asset, navigate, pose, style, start, xi, tolerance, dura
         heading = math.radians(values[2]) if len(values) == 3 else None
     result = synth(graph_asset, output, SynthOptions(goal=goal, goal_heading=heading, pose=pose, style=style, start=start, xi=xi,
                                                       tolerance=tolerance, style_duration=duration, name=name, force=force))
-    click.echo(f"{result.asset_path}: {result.query} from node {result.start_node}: clip {result.animation_path.rsplit('/', 1)[-1]}, "
-               f"{result.frames} frames at {result.frames_per_second:g} fps ({result.duration:.2f} s)")
-    click.echo(f"  path of {result.edges} edges ({result.transitions} transitions, Ξ_Q {result.quality:.3f}), "
-               f"{result.travel:.2f} m of root travel, ends at x {result.end[1]:.2f} m, z {result.end[2]:.2f} m")
-    click.echo(f"  {'reached' if result.reached else 'not reached'}; residual error {result.residual_error:.3f}")
+    for line in result.summary_lines():
+        click.echo(line)
 
 
 @cli.command("graph-eval")
@@ -512,17 +490,12 @@ def synth_command(graph_asset, navigate, pose, style, start, xi, tolerance, dura
 @click.option("--force", is_flag=True, help="Write into an existing report folder.")
 def graph_eval_command(graph_assets, extent, resolution, tolerance, target_error, unit, sweep, output, force) -> None:
     """Navigate from the origin to a grid of goals; write heat maps, sweeps and a report."""
-    from vrz_cli.graph_steps import GraphEvalOptions, graph_eval
+    from vrz_cli.graph_eval import GraphEvalOptions, graph_eval
 
     result = graph_eval(graph_assets, output, GraphEvalOptions(extent=extent, resolution=resolution, tolerance=tolerance,
                                                                target_error=target_error, unit=unit, sweep=sweep, force=force))
-    for database in result.report["databases"]:
-        stored = database["stored"]
-        click.echo(f"{database['name']}: stored {stored['strategies']} graph, {stored['edges']} edges, mean error "
-                   f"{stored['mean_error']:.3f} {unit}, {100 * stored['reached']:.0f} % reached")
-        for family, row in database["at_target"].items():
-            click.echo(f"  {family}: mean error {row['mean_error']:.3f} {unit} with {row['edges']} edges")
-    click.echo(f"{result.report_path}: {len(result.images)} images")
+    for line in result.summary_lines():
+        click.echo(line)
 
 
 # -- demo ------------------------------------------------------------------------
@@ -534,8 +507,7 @@ def demo_command(output_dir, no_validate) -> None:
     from vrz_cli.demo import run_demo
 
     report = run_demo(output_dir, validate=not no_validate)
-    for line in report.lines:
-        click.echo(line)
+    _echo_lines(report.summary_lines())
     if report.failed:
         sys.exit(1)
 
@@ -549,6 +521,49 @@ def _command_name(argv: list[str]) -> str:
     return f"vrz {names[0]}"
 
 
+# Options fields whose flag is not named after them (the flag's click name differs).
+_FLAG_ALIASES = {"style_duration": "--duration", "goal": "--navigate", "frames_per_second": "--fps"}
+
+
+def _flags_for(argv: list[str]) -> dict[str, str]:
+    """Library parameter name → flag: the flags of every command, those of the command in ``argv`` winning."""
+    def long_flags(command: click.Command) -> dict[str, str]:
+        flags = {}
+        for param in command.params:
+            names = [opt for opt in param.opts if opt.startswith("--")] if isinstance(param, click.Option) else []
+            if names and param.name:
+                flags[param.name] = names[0]
+        return flags
+
+    flags: dict[str, str] = dict(_FLAG_ALIASES)
+    pending = [cli]
+    while pending:
+        command = pending.pop()
+        if isinstance(command, click.Group):
+            pending.extend(command.commands.values())
+        for name, flag in long_flags(command).items():
+            flags.setdefault(name, flag)
+    command = cli
+    for word in (arg for arg in argv if not arg.startswith("-")):
+        if not isinstance(command, click.Group) or word not in command.commands:
+            break
+        command = command.commands[word]
+        flags.update(long_flags(command))
+    return flags
+
+
+def cli_message(error: VrzError, argv: list[str]) -> str:
+    """The error as the CLI shows it: each library parameter it names (``force=True``, ``mapping_file``) as its flag."""
+    message = error.message
+    if error.parameters:
+        flags = _flags_for(argv)
+        for name in error.parameters:
+            flag = flags.get(name)
+            if flag:
+                message = re.sub(rf"(?<![\w-]){re.escape(name)}(=True)?(?![\w-])", flag, message)
+    return f"{message} ({error.where})" if error.where else message
+
+
 def _run(argv: list[str]) -> int:
     """Run the command line ``argv``; returns the exit code after printing any error as one line."""
     command = _command_name(argv)
@@ -559,11 +574,11 @@ def _run(argv: list[str]) -> int:
     except VrzError as error:
         if debug:
             raise
-        click.echo(f"{command}: error: {error}", err=True)
+        click.echo(f"{command}: error: {cli_message(error, argv)}", err=True)
         return error.exit_code
     except click.exceptions.Abort:
         click.echo(f"{command}: error: aborted", err=True)
-        return 130
+        return EXIT_INTERRUPTED
     except click.ClickException as error:
         if isinstance(error, _NO_ARGS_HELP):
             error.show()
@@ -574,12 +589,18 @@ def _run(argv: list[str]) -> int:
         return exit_.exit_code
     except KeyboardInterrupt:
         click.echo(f"{command}: error: interrupted", err=True)
-        return 130
+        return EXIT_INTERRUPTED
+    except PermissionError as error:  # a path the user may not read or write: usage, like a missing input
+        if debug:
+            raise
+        target = f" ({error.filename})" if error.filename else ""
+        click.echo(f"{command}: error: permission denied{target}", err=True)
+        return EXIT_USAGE
     except Exception as error:  # an internal bug: still one line, unless --debug
         if debug:
             raise
         click.echo(f"{command}: error: internal error: {type(error).__name__}: {error} (rerun with --debug)", err=True)
-        return 1
+        return EXIT_INTERNAL
 
 
 def _main_method(self, args=None, prog_name=None, complete_var=None, standalone_mode=True, **extra):

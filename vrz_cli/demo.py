@@ -11,16 +11,12 @@ sample walks and synthesises a walk to a goal on it.
 
 from __future__ import annotations
 
-import logging
 import os
 import shutil
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from vrz_cli.errors import VrzError
-
-logger = logging.getLogger(__name__)
-
 
 def samples_dir() -> Path:
     """The bundled samples: ``<repo>/samples`` (source checkouts and editable installs)."""
@@ -32,9 +28,25 @@ def samples_dir() -> Path:
 
 @dataclass
 class DemoReport:
+    """What the demo did (``lines``), the files and assets it wrote, and whether a check failed."""
+
     lines: list[str] = field(default_factory=list)
     outputs: list[Path] = field(default_factory=list)
     failed: bool = False
+
+    def summary_lines(self) -> list[str]:
+        return list(self.lines)
+
+    def add_validation(self, path: Path) -> None:
+        """Validate ``path``; one line of counts, then each error; an error fails the demo."""
+        from vrz_cli.validate import validate_path
+
+        findings = validate_path(path)
+        errors = [finding for finding in findings if finding.severity == "error"]
+        warnings = [finding for finding in findings if finding.severity == "warning"]
+        self.lines.append(f"validated {path}: {len(errors)} errors, {len(warnings)} warnings")
+        self.lines.extend(f"  {finding}" for finding in errors)
+        self.failed = self.failed or bool(errors)
 
 
 def run_demo(output_dir: str | os.PathLike = "out/demo", *, validate: bool = True) -> DemoReport:
@@ -42,8 +54,7 @@ def run_demo(output_dir: str | os.PathLike = "out/demo", *, validate: bool = Tru
     from vrz_cli.export_gltf import ExportGltfOptions, export_gltf
     from vrz_cli.import_bvh import ImportBvhOptions, import_bvh
     from vrz_cli.import_character import ImportCharacterOptions, import_character
-    from vrz_cli.hanim.reference import ReferenceOptions, write_reference_skeleton
-    from vrz_cli.validate import validate_path
+    from vrz_cli.hanim_skeleton import HanimSkeletonOptions, hanim_skeleton
 
     output_dir = Path(output_dir)
     sample = samples_dir() / "bvh" / "walk_35_01.bvh"
@@ -91,7 +102,7 @@ def run_demo(output_dir: str | os.PathLike = "out/demo", *, validate: bool = Tru
         f"exported {character_glb} ({character_export.joints} joints, {character_export.vertices} vertices, "
         f"{character_export.animations} animations, {len(character_export.lod_files)} LOD file{validator})"
     )
-    reference = write_reference_skeleton(output_dir / "hanim_loa1", ReferenceOptions(loa=1))
+    reference = hanim_skeleton(output_dir / "hanim_loa1", HanimSkeletonOptions(loa=1))
     report.outputs.append(reference.asset_path)
     report.lines.append(f"wrote H-Anim LOA-1 reference skeleton {reference.asset_path} ({reference.joints} joints, {reference.sites} sites)")
     _retarget_step(report, imported.asset_path, reference.asset_path, output_dir / "walk_on_hanim_loa1", validate)
@@ -102,13 +113,7 @@ def run_demo(output_dir: str | os.PathLike = "out/demo", *, validate: bool = Tru
     _speak(report, imported.asset_path, output_dir, validate)
     if validate:
         for path in (imported.asset_path, character.asset_path, reference.asset_path):
-            findings = validate_path(path)
-            errors = [finding for finding in findings if finding.severity == "error"]
-            warnings = [finding for finding in findings if finding.severity == "warning"]
-            report.lines.append(f"validated {path}: {len(errors)} errors, {len(warnings)} warnings")
-            for finding in errors:
-                report.lines.append(f"  {finding}")
-            report.failed = report.failed or bool(errors)
+            report.add_validation(path)
     _motion_graph_step(output_dir, report, validate)
     return report
 
@@ -135,7 +140,8 @@ def _retarget_step(report: DemoReport, source: Path, target: Path, out: Path, va
 def _motion_graph_step(output_dir: Path, report: DemoReport, validate: bool) -> None:
     """Two sample walks of one subject into one asset, a motion graph over them, a synthesised walk to a goal, its GLB."""
     from vrz_cli.export_gltf import ExportGltfOptions, export_gltf
-    from vrz_cli.graph_steps import BuildGraphOptions, SynthOptions, build_graph, synth
+    from vrz_cli.build_graph import BuildGraphOptions, build_graph
+    from vrz_cli.synth import SynthOptions, synth
     from vrz_cli.import_bvh import ImportBvhOptions, add_bvh_clip, import_bvh
 
     walks = [samples_dir() / "bvh" / name for name in ("walk_16_23.bvh", "walk_16_27.bvh")]
@@ -164,15 +170,8 @@ def _motion_graph_step(output_dir: Path, report: DemoReport, validate: bool) -> 
     validator = f"; glTF-Validator: {exported.validator_errors} errors, {exported.validator_warnings} warnings" if validate else ""
     report.lines.append(f"exported {glb_path} ({exported.animations} animation{validator})")
     if validate:
-        from vrz_cli.validate import validate_path
-
         for path in (graph.asset_path, walked.asset_path):
-            findings = validate_path(path)
-            errors = [finding for finding in findings if finding.severity == "error"]
-            warnings = [finding for finding in findings if finding.severity == "warning"]
-            report.lines.append(f"validated {path}: {len(errors)} errors, {len(warnings)} warnings")
-            report.lines.extend(f"  {finding}" for finding in errors)
-            report.failed = report.failed or bool(errors)
+            report.add_validation(path)
 
 
 # Short enough to fit the walk clip (1.75 s), whose samples set the GLB's frames.
@@ -183,7 +182,6 @@ def _speak(report: DemoReport, walk_asset: Path, output_dir: Path, validate: boo
     """The walking mannequin says :data:`DEMO_SENTENCE` on a generated head: USD, WAV and GLB, validated."""
     from vrz_cli.export_gltf import ExportGltfOptions, export_gltf
     from vrz_cli.speech_sync import SpeechSyncOptions, speech_sync
-    from vrz_cli.validate import validate_path
 
     speaking = speech_sync(walk_asset, output_dir / f"{walk_asset.stem}_speaking",
                            SpeechSyncOptions(text=DEMO_SENTENCE, add_face=True))
@@ -200,9 +198,4 @@ def _speak(report: DemoReport, walk_asset: Path, output_dir: Path, validate: boo
     report.lines.append(f"exported {glb_path} ({exported.vertices} vertices, {exported.morph_targets} morph targets,"
                         f" {exported.animations} animation{validator})")
     if validate:
-        findings = validate_path(speaking.asset_path)
-        errors = [finding for finding in findings if finding.severity == "error"]
-        warnings = [finding for finding in findings if finding.severity == "warning"]
-        report.lines.append(f"validated {speaking.asset_path}: {len(errors)} errors, {len(warnings)} warnings")
-        report.lines.extend(f"  {finding}" for finding in errors)
-        report.failed = report.failed or bool(errors)
+        report.add_validation(speaking.asset_path)

@@ -29,7 +29,6 @@ runs it and deletes the file if it reports errors, so no invalid GLB is left.
 
 from __future__ import annotations
 
-import logging
 import os
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
@@ -38,13 +37,15 @@ from pathlib import Path
 import numpy as np
 
 from vrz_cli.core import quat
+from vrz_cli.core.mesh import SkinnedMesh
 from vrz_cli.errors import BadDataError, UsageError, ValidationError
-from vrz_cli.export_bvh import animation_in_skeleton_order, find_skeleton_prim
-from vrz_cli.io.gltf.codec import ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER, GltfBuilder
+from vrz_cli.io.gltf.write import ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER, GltfBuilder
+from vrz_cli.usd.character import speech_audio_sources, stage_units
+from vrz_cli.usd.integument import bound_meshes, lod_variant_prims, lod_variant_selected, lod_variants
+from vrz_cli.usd.skel import (animation_in_skeleton_order, bind_transforms, blend_shape_weights, end_sites, find_animations,
+                              find_skeleton_prim, read_animation, read_skeleton)
+from vrz_cli.usd.skel import rest_scales as read_rest_scales
 from vrz_cli.usd.stage import Asset
-from vrz_cli.usd.skel import _column_matrices, read_animation, read_skeleton
-
-logger = logging.getLogger(__name__)
 
 SKIN_CHOICES = ("asset", "smooth", "rigid", "stitched", "none")
 
@@ -109,37 +110,22 @@ class _CharacterBuilder(GltfBuilder):
         return self._append("materials", material)
 
 
-def _skin_meshes(asset: Asset, skel_prim, skeleton, skin: str) -> list:
-    from pxr import UsdGeom, UsdSkel
-
-    from vrz_cli.usd.integument import read_skinned_mesh
+def _skin_meshes(asset: Asset, skel_prim, skeleton, skin: str) -> list[SkinnedMesh]:
+    from vrz_cli.core.mannequin import build_mannequin
 
     if skin not in SKIN_CHOICES:
-        raise UsageError(f"--skin must be one of {SKIN_CHOICES}, got {skin!r}")
+        raise UsageError(f"skin must be one of {SKIN_CHOICES}, got {skin!r}", parameters=("skin",))
     if skin == "none":
         return []
-    joint_tokens = skeleton.joint_paths()
     if skin == "asset":
-        meshes = []
-        for prim in asset.stage.Traverse():
-            if not prim.IsA(UsdGeom.Mesh) or not prim.HasAPI(UsdSkel.BindingAPI):
-                continue
-            targets = UsdSkel.BindingAPI(prim).GetSkeletonRel().GetTargets()
-            if targets and targets[0] == skel_prim.GetPath():
-                meshes.append(read_skinned_mesh(prim, joint_tokens))
+        meshes = bound_meshes(asset.stage, skel_prim, skeleton.joint_paths())
         if meshes:
             return meshes
         skin = "smooth"
-    from vrz_cli.export_bvh import _end_sites
-    from vrz_cli.usd.integument import SkinnedMesh
-    from vrz_cli.core.mannequin import build_mannequin
-
-    mannequin = build_mannequin(skeleton, mode=skin, tips=_end_sites(asset, skel_prim, skeleton))
-    return [SkinnedMesh("Mannequin", mannequin.points, mannequin.normals, mannequin.triangles,
-                        mannequin.joint_indices, mannequin.joint_weights, mannequin.uvs, (0.72, 0.72, 0.76))]
+    return [build_mannequin(skeleton, mode=skin, tips=end_sites(asset.stage, skel_prim, skeleton))]
 
 
-def _add_mesh(builder: GltfBuilder, mesh, material: int | list[int]) -> int:
+def _add_mesh(builder: GltfBuilder, mesh: SkinnedMesh, material: int | list[int]) -> int:
     """Accessors and a glTF mesh for ``mesh``; ``material`` is one index or one per material slot."""
     attributes = {
         "POSITION": builder.add_accessor(mesh.points.astype(np.float32), target=ARRAY_BUFFER),
@@ -147,7 +133,7 @@ def _add_mesh(builder: GltfBuilder, mesh, material: int | list[int]) -> int:
     if mesh.normals is not None:
         normals = mesh.normals / np.maximum(np.linalg.norm(mesh.normals, axis=1, keepdims=True), 1e-12)
         attributes["NORMAL"] = builder.add_accessor(normals.astype(np.float32), target=ARRAY_BUFFER)
-    uv_sets = ([mesh.uvs] if mesh.uvs is not None else []) + list(getattr(mesh, "extra_uvs", ()) if mesh.uvs is not None else ())
+    uv_sets = [mesh.uvs, *mesh.extra_uvs] if mesh.uvs is not None else []
     for set_index, uv_values in enumerate(uv_sets):
         # USD's st has its origin bottom left, glTF's texture coordinates top left.
         uvs = np.column_stack((uv_values[:, 0], 1.0 - uv_values[:, 1]))
@@ -171,7 +157,7 @@ def _add_mesh(builder: GltfBuilder, mesh, material: int | list[int]) -> int:
     targets = _morph_targets(builder, mesh)
     index_dtype = np.uint16 if len(mesh.points) < 65535 else np.uint32
     slot_materials = [material] if isinstance(material, int) else list(material)
-    face_slots = getattr(mesh, "face_materials", None)
+    face_slots = mesh.face_materials
     if face_slots is None or len(slot_materials) == 1:
         face_slots = np.zeros(len(mesh.triangles), dtype=np.int64)
     primitives = []
@@ -191,24 +177,26 @@ def _add_mesh(builder: GltfBuilder, mesh, material: int | list[int]) -> int:
     extras = None
     default_weights = None
     if targets:
-        extras = {"targetNames": list(mesh.blend_shape_source_names or mesh.blend_shape_names)}
-        if mesh.default_blend_shape_weights is not None:
-            default_weights = np.asarray(mesh.default_blend_shape_weights, dtype=np.float64)
+        shapes = mesh.blend_shapes
+        extras = {"targetNames": list(shapes.source_names or shapes.names)}
+        if shapes.default_weights is not None:
+            default_weights = np.asarray(shapes.default_weights, dtype=np.float64)
         else:
-            default_weights = np.zeros(mesh.blend_shape_count)
+            default_weights = np.zeros(shapes.count)
     return builder.add_mesh(primitives, name=mesh.name, weights=default_weights, extras=extras)
 
 
-def _morph_targets(builder: GltfBuilder, mesh) -> list[dict]:
+def _morph_targets(builder: GltfBuilder, mesh: SkinnedMesh) -> list[dict]:
     """POSITION (and NORMAL) delta accessors per blend shape; sparse when most points stay put."""
-    if not getattr(mesh, "blend_shape_count", 0):
+    shapes = mesh.blend_shapes
+    if shapes is None or not shapes.count:
         return []
     targets = []
-    for shape_index in range(mesh.blend_shape_count):
+    for shape_index in range(shapes.count):
         target = {}
-        arrays = [("POSITION", mesh.blend_shape_offsets[shape_index])]
-        if mesh.blend_shape_normal_offsets is not None and mesh.normals is not None:
-            arrays.append(("NORMAL", mesh.blend_shape_normal_offsets[shape_index]))
+        arrays = [("POSITION", shapes.offsets[shape_index])]
+        if shapes.normal_offsets is not None and mesh.normals is not None:
+            arrays.append(("NORMAL", shapes.normal_offsets[shape_index]))
         for semantic, values in arrays:
             values = np.asarray(values, dtype=np.float32)
             moving = np.count_nonzero(np.any(values != 0.0, axis=1))
@@ -309,72 +297,36 @@ class _MaterialWriter:
         return self.materials[data.name]
 
 
-def _rest_scales(skel_prim, joint_count: int) -> np.ndarray:
-    """Joint-local rest scales from ``restTransforms`` (ones when not authored)."""
-    from pxr import UsdSkel
-
-    from vrz_cli.usd.skel import decompose_matrices
-
-    rest = UsdSkel.Skeleton(skel_prim).GetRestTransformsAttr().Get()
-    if rest is None or len(rest) != joint_count:
-        return np.ones((joint_count, 3))
-    _, _, scales = decompose_matrices(_column_matrices(rest))
-    return scales
-
-
 def export_gltf(asset_path: str | os.PathLike, output: str | os.PathLike, options: ExportGltfOptions = ExportGltfOptions()) -> ExportGltfResult:
     """Write the asset as a GLB at ``output`` (plus one GLB per other LOD variant when ``options.lods``)."""
-    from pxr import Usd
-
-    from vrz_cli.usd.integument import LOD_VARIANT_SET
-
     output = Path(output)
     asset = Asset.open(asset_path)
-    variant_sets = _lod_variant_sets(asset.stage)
+    variant_prims = lod_variant_prims(asset.stage)
     result = _export_one(asset, output, options)
-    if not options.lods or not variant_sets or options.skin != "asset":
+    if not options.lods or not variant_prims or options.skin != "asset":
         return result
     lod_files = []
-    stage = asset.stage
-    for prim in variant_sets:
-        variant_set = prim.GetVariantSet(LOD_VARIANT_SET)
-        selected = variant_set.GetVariantSelection()
-        for variant in variant_set.GetVariantNames():
-            if variant == selected:
-                continue
-            # Selections go to the session layer, so no asset file changes.
-            with Usd.EditContext(stage, stage.GetSessionLayer()):
-                variant_set.SetVariantSelection(variant)
-            try:
-                lod_path = output.with_name(f"{output.stem}_{variant}{output.suffix}")
-                lod_result = _export_one(asset, lod_path, options)
-                lod_files.append(LodFile(lod_path, variant, lod_result.vertices, lod_result.triangles))
-            finally:
-                with Usd.EditContext(stage, stage.GetSessionLayer()):
-                    variant_set.SetVariantSelection(selected)
-        # One variant set drives the LOD files; more than one would multiply them.
-        break
+    # One variant set drives the LOD files; more than one would multiply them.
+    prim = variant_prims[0]
+    selected, variants = lod_variants(prim)
+    for variant in variants:
+        if variant == selected:
+            continue
+        with lod_variant_selected(asset.stage, prim, variant):
+            lod_path = output.with_name(f"{output.stem}_{variant}{output.suffix}")
+            lod_result = _export_one(asset, lod_path, options)
+            lod_files.append(LodFile(lod_path, variant, lod_result.vertices, lod_result.triangles))
     return replace(result, lod_files=tuple(lod_files))
 
 
-def _lod_variant_sets(stage) -> list:
-    from vrz_cli.usd.integument import LOD_VARIANT_SET
-
-    return [prim for prim in stage.Traverse() if prim.GetVariantSets().HasVariantSet(LOD_VARIANT_SET)]
-
-
 def _export_one(asset: Asset, output: Path, options: ExportGltfOptions) -> ExportGltfResult:
-    from pxr import UsdGeom, UsdSkel
-
     skel_prim = find_skeleton_prim(asset)
     skeleton = read_skeleton(skel_prim)
-    bind_attribute = UsdSkel.Skeleton(skel_prim).GetBindTransformsAttr().Get()
-    if bind_attribute is None or len(bind_attribute) != skeleton.joint_count:
+    bind_world = bind_transforms(skel_prim, skeleton.joint_count)
+    if bind_world is None:
         raise BadDataError("skeleton has no bindTransforms for every joint", where=str(skel_prim.GetPath()))
-    bind_world = _column_matrices(bind_attribute)
-    rest_scales = _rest_scales(skel_prim, skeleton.joint_count)
-    meters_per_unit = UsdGeom.GetStageMetersPerUnit(asset.stage)
-    up_axis = str(UsdGeom.GetStageUpAxis(asset.stage))
+    rest_scales = read_rest_scales(skel_prim, skeleton.joint_count)
+    meters_per_unit, up_axis = stage_units(asset.stage)
 
     builder = _CharacterBuilder()
     joint_nodes: list[int] = []
@@ -415,9 +367,9 @@ def _export_one(asset: Asset, output: Path, options: ExportGltfOptions) -> Expor
     meshes = _skin_meshes(asset, skel_prim, skeleton, options.skin)
     materials = _MaterialWriter(builder)
     vertex_count = triangle_count = morph_count = 0
-    mesh_nodes: list[tuple[int, object]] = []
+    mesh_nodes: list[tuple[int, SkinnedMesh]] = []
     for mesh in meshes:
-        if getattr(mesh, "materials", ()):
+        if mesh.materials:
             material = [materials.material(data) for data in mesh.materials]
         else:
             material = builder.add_material(
@@ -426,16 +378,15 @@ def _export_one(asset: Asset, output: Path, options: ExportGltfOptions) -> Expor
                 metallic_factor=0.0,
                 roughness_factor=0.8,
             )
-        scaled = replace(mesh, points=mesh.points * meters_per_unit)
-        if getattr(mesh, "blend_shape_count", 0):
-            scaled = replace(scaled, blend_shape_offsets=mesh.blend_shape_offsets * meters_per_unit)
+        scaled = replace(mesh, points=mesh.points * meters_per_unit,
+                         blend_shapes=None if mesh.blend_shapes is None else mesh.blend_shapes.scaled(meters_per_unit))
         mesh_index = _add_mesh(builder, scaled, material)
         node = builder.add_node(name=mesh.name, mesh=mesh_index, skin=skin)
         scene_nodes.append(node)
         mesh_nodes.append((node, mesh))
         vertex_count += len(mesh.points)
         triangle_count += len(mesh.triangles)
-        morph_count += getattr(mesh, "blend_shape_count", 0)
+        morph_count += mesh.blend_shape_count
 
     animation_count = _add_animations(builder, asset, skeleton, joint_nodes, meters_per_unit, options.clip, mesh_nodes)
     builder.add_scene(scene_nodes, name=asset.default_prim.GetName())
@@ -462,64 +413,30 @@ def _export_one(asset: Asset, output: Path, options: ExportGltfOptions) -> Expor
 def _speech_audio(asset: Asset, output: Path) -> list[dict]:
     """Copy each Speech prim's WAV beside the GLB; their URIs and start offsets for the GLB's extras.
 
-    ``startTime`` is seconds from the start of the animations (time code 0),
-    where the audio must start playing for the lips to be in sync.
+    ``startTime``/``endTime`` are seconds from the start of the animations
+    (time code 0), where the audio must start playing for the lips to be in sync.
     """
-    from pxr import UsdMedia
-
     from vrz_cli.io.atomic import write_bytes
-    from vrz_cli.usd.schemas import SPEECH
 
+    sources = speech_audio_sources(asset.stage)
+    fps = asset.stage.GetTimeCodesPerSecond() or 24.0
     entries = []
-    speeches = [prim for prim in asset.stage.Traverse() if prim.GetTypeName() == SPEECH]
-    for number, prim in enumerate(speeches):
-        relationship = prim.GetRelationship("speech:audio")
-        targets = relationship.GetTargets() if relationship else []
-        audio_prim = asset.stage.GetPrimAtPath(targets[0]) if targets else None
-        if not audio_prim:
-            continue
-        audio = UsdMedia.SpatialAudio(audio_prim)
-        file_path = audio.GetFilePathAttr().Get()
-        source = Path(file_path.resolvedPath) if file_path and file_path.resolvedPath else None
-        if source is None or not source.is_file():
-            raise BadDataError("speech audio file is missing", where=str(audio_prim.GetPath()))
-        name = output.with_suffix(".wav").name if len(speeches) == 1 else f"{output.stem}_{number}.wav"
-        write_bytes(output.parent / name, source.read_bytes())
-        fps = asset.stage.GetTimeCodesPerSecond() or 24.0
+    for number, source in enumerate(sources):
+        name = output.with_suffix(".wav").name if len(sources) == 1 else f"{output.stem}_{number}.wav"
+        write_bytes(output.parent / name, source.file.read_bytes())
         entries.append({
             "uri": name,
-            "startTime": float(audio.GetStartTimeAttr().Get() or 0.0) / fps,
-            "endTime": float(audio.GetEndTimeAttr().Get() or 0.0) / fps,
-            "speech": str(prim.GetPath()),
-            "text": prim.GetAttribute("speech:text").Get() or "",
+            "startTime": source.start_time_code / fps,
+            "endTime": source.end_time_code / fps,
+            "speech": source.speech,
+            "text": source.text,
         })
     return entries
 
 
-def _blend_shape_weights(prim, times: np.ndarray) -> tuple[list[str], np.ndarray | None]:
-    """The clip's blend-shape tokens and (F, S) weights at ``times`` (None when it has none)."""
-    from pxr import UsdSkel
-
-    animation = UsdSkel.Animation(prim)
-    tokens = [str(token) for token in (animation.GetBlendShapesAttr().Get() or [])]
-    attribute = animation.GetBlendShapeWeightsAttr()
-    if not tokens or not attribute or not attribute.HasAuthoredValue():
-        return tokens, None
-    rows = []
-    for time_code in times:
-        value = attribute.Get(float(time_code))
-        if value is None or len(value) != len(tokens):
-            raise BadDataError(f"blendShapeWeights has {0 if value is None else len(value)} entries at time {time_code}, "
-                               f"expected {len(tokens)}", where=str(attribute.GetPath()))
-        rows.append(np.array(value, dtype=np.float64))
-    return tokens, np.array(rows)
-
-
 def _add_animations(builder: GltfBuilder, asset: Asset, skeleton, joint_nodes, meters_per_unit: float, clip: str | None,
-                    mesh_nodes: Sequence[tuple[int, object]] = ()) -> int:
-    from pxr import UsdSkel
-
-    clips = [prim for prim in asset.stage.Traverse() if prim.IsA(UsdSkel.Animation)]
+                    mesh_nodes: Sequence[tuple[int, SkinnedMesh]] = ()) -> int:
+    clips = find_animations(asset.stage)
     if clip is not None:
         clips = [prim for prim in clips if prim.GetName() == clip]
         if not clips:
@@ -546,15 +463,17 @@ def _add_animations(builder: GltfBuilder, asset: Asset, skeleton, joint_nodes, m
             channels.append(builder.add_sampler_channel(times, rotations[:, index], node, "rotation"))
             if scales is not None:
                 channels.append(builder.add_sampler_channel(times, scales[:, index], node, "scale"))
-        tokens, weights = _blend_shape_weights(prim, animation["times"]) if mesh_nodes else ([], None)
+        tokens, weights = blend_shape_weights(prim, animation["times"]) if mesh_nodes else ([], None)
         if weights is not None:
             column_of = {token: column for column, token in enumerate(tokens)}
             for node, mesh in mesh_nodes:
-                names = list(getattr(mesh, "blend_shape_names", ()))
+                names = list(mesh.blend_shape_names)
                 if not names or not any(name in column_of for name in names):
                     continue
                 # Shapes the clip does not drive stay at their default weight.
-                defaults = mesh.default_blend_shape_weights if mesh.default_blend_shape_weights is not None else np.zeros(len(names))
+                defaults = mesh.blend_shapes.default_weights
+                if defaults is None:
+                    defaults = np.zeros(len(names))
                 values = np.broadcast_to(np.asarray(defaults, dtype=np.float64), (len(times), len(names))).copy()
                 for position, name in enumerate(names):
                     if name in column_of:

@@ -16,22 +16,30 @@ from __future__ import annotations
 
 import logging
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import Literal
 
 import numpy as np
 
-from vrz_cli.io import bvh as bvh_codec
 from vrz_cli.core import quat
-from vrz_cli.errors import BadDataError, UsageError
-from vrz_cli.usd.humanoid import Naming, Site, apply_humanoid_api, resolve_naming, site_names_for_tips, write_sites
+from vrz_cli.core.motion import skeleton_mismatch
 from vrz_cli.core.skeleton import Skeleton
-from vrz_cli.usd.stage import USDC_THRESHOLD, Asset, StageSettings, make_identifier
-from vrz_cli.core.units import detect_unit, meters_per_unit
-from vrz_cli.usd.skel import MOTION_SCOPE, SKELETON_PRIM, read_skeleton, write_animation, write_skeleton
+from vrz_cli.core.units import detect_unit, meters_per_unit, rest_extent
+from vrz_cli.errors import BadDataError, UsageError
+from vrz_cli.io import bvh as bvh_codec
+from vrz_cli.usd import motion as usd_motion
+from vrz_cli.usd.humanoid import resolve_naming
+from vrz_cli.usd.skel import SKELETON_PRIM, read_skeleton
+from vrz_cli.core.names import make_identifier
+from vrz_cli.usd.stage import Asset, StageSettings, motion_layer_format
 
 logger = logging.getLogger(__name__)
 
+UP_AXES = ("Y", "Z")
+"""Values of :attr:`ImportBvhOptions.up_axis`."""
+POSITION_CHANNELS = ("replace", "add")
+"""Values of :attr:`ImportBvhOptions.position_channels`."""
 
 
 @dataclass(frozen=True)
@@ -47,10 +55,10 @@ class ImportBvhOptions:
 
     units: str | None = None
     scale: float | None = None
-    up_axis: str = "Y"
-    position_channels: str = "replace"
+    up_axis: Literal["Y", "Z"] = "Y"
+    position_channels: Literal["replace", "add"] = "replace"
     lenient: bool = False
-    layer_format: str = "auto"
+    layer_format: Literal["auto", "usda", "usdc"] = "auto"
     convention: str | None = None
     mapping_file: str | None = None
     skin: str | None = "smooth"
@@ -60,6 +68,11 @@ class ImportBvhOptions:
 
 @dataclass(frozen=True)
 class ImportResult:
+    """One imported clip: ``asset_path`` (root layer), clip name, ``frames`` at
+    ``frames_per_second`` (``seconds`` long), the naming ``convention`` ("" for
+    none), the source's metres per unit and unit name; ``added``: the clip was
+    added to an existing asset (:func:`add_bvh_clip`)."""
+
     asset_path: Path
     clip: str
     frames: int
@@ -68,6 +81,13 @@ class ImportResult:
     convention: str
     meters_per_unit_source: float
     unit: str
+    added: bool = False
+
+    def summary_lines(self) -> list[str]:
+        if self.added:
+            return [f"{self.asset_path}: added clip {self.clip} ({self.frames} frames, {self.seconds:.2f} s)"]
+        return [f"{self.asset_path}: clip {self.clip} ({self.frames} frames, {self.seconds:.2f} s, "
+                f"{self.convention or 'no preset'})"]
 
 
 @dataclass(frozen=True)
@@ -89,33 +109,17 @@ def clip_name_for(path: str | os.PathLike) -> str:
     return make_identifier(Path(path).stem, "clip_")
 
 
-def _rest_extent(bvh_file) -> float:
-    """Largest extent of the rest-pose joints and end sites, in file units."""
-    skeleton = Skeleton(
-        tuple(f"j{i}" for i in range(len(bvh_file.joint_names))),
-        bvh_file.parents,
-        bvh_file.offsets,
-        np.tile(quat.IDENTITY, (len(bvh_file.joint_names), 1)),
-    )
-    positions = skeleton.rest_world_positions()
-    tips = [positions[site.parent] + site.offset for site in bvh_file.end_sites]
-    if tips:
-        positions = np.concatenate((positions, np.array(tips)))
-    if len(positions) < 2:
-        return 0.0
-    return float(np.max(positions.max(axis=0) - positions.min(axis=0)))
-
-
 def convert_bvh(bvh_file, options: ImportBvhOptions) -> ConvertedMotion:
     """Units, axes and rotations of a parsed BVH, as numpy arrays."""
-    if options.position_channels not in ("replace", "add"):
-        raise UsageError(f"--position-channels must be replace or add, got {options.position_channels!r}")
-    if options.up_axis not in ("Y", "Z"):
-        raise UsageError(f"--up-axis must be Y or Z, got {options.up_axis!r}")
+    if options.position_channels not in POSITION_CHANNELS:
+        raise UsageError(f"position_channels must be replace or add, got {options.position_channels!r}",
+                         parameters=("position_channels",))
+    if options.up_axis not in UP_AXES:
+        raise UsageError(f"up_axis must be Y or Z, got {options.up_axis!r}", parameters=("up_axis",))
     scale = meters_per_unit(options.units, options.scale)
     unit = options.units or ("custom" if options.scale is not None else None)
     if scale is None:
-        extent = _rest_extent(bvh_file)
+        extent = rest_extent(bvh_file.parents, bvh_file.offsets, ((site.parent, site.offset) for site in bvh_file.end_sites))
         unit, scale = detect_unit(extent)
         logger.info("%s: detected unit %r (%.6g m per unit) from a skeleton extent of %.4g units",
                     bvh_file.source, unit, scale, extent)
@@ -181,54 +185,19 @@ def _check_lengths(bvh_file, scale: float, rest_translations: np.ndarray, local_
 
 
 def _layer_format(options: ImportBvhOptions, motion: ConvertedMotion) -> str:
-    if options.layer_format in ("usda", "usdc"):
-        return options.layer_format
-    if options.layer_format != "auto":
-        raise UsageError(f"--format must be usda, usdc or auto, got {options.layer_format!r}")
-    samples = motion.local_rotations.shape[0] * motion.local_rotations.shape[1]
-    return "usdc" if samples > USDC_THRESHOLD else "usda"
+    return motion_layer_format(options.layer_format, motion.local_rotations.shape[0] * motion.local_rotations.shape[1])
 
 
-def write_skeleton_layer(asset: Asset, motion: ConvertedMotion, naming: Naming) -> None:
-    from pxr import Vt
-
-    root_path = asset.default_prim.GetPath()
-    skel_path = root_path.AppendChild(SKELETON_PRIM)
-    with asset.controller("skeleton") as controller:
-        stage = controller.stage
-        skel = write_skeleton(stage, skel_path, motion.skeleton)
-        prim = skel.GetPrim()
-        apply_humanoid_api(prim, naming, motion.skeleton.source_names)
-        prim.CreateAttribute("vrz:sourceMetersPerUnit", _sdf_type("double"), custom=True, variability=_uniform()).Set(
-            float(motion.source_meters_per_unit)
-        )
-        prim.CreateAttribute("vrz:bvhChannels", _sdf_type("string[]"), custom=True, variability=_uniform()).Set(
-            Vt.StringArray([" ".join(channels) for channels in motion.channels])
-        )
-        site_names = site_names_for_tips(motion.skeleton.joint_names, naming.hanim_joints, [p for p, _ in motion.tips])
-        sites = [Site(name, parent, offset) for name, (parent, offset) in zip(site_names, motion.tips)]
-        write_sites(stage, root_path, skel_path, motion.skeleton.joint_names, naming.segments(), sites)
+def write_skeleton_layer(asset: Asset, motion: ConvertedMotion, naming) -> None:
+    """The skeleton layer: Skeleton, H-Anim names, BVH provenance (unit, channels) and ``_tip`` sites."""
+    usd_motion.write_skeleton_layer(asset, motion.skeleton, naming, motion.tips,
+                                    source_meters_per_unit=motion.source_meters_per_unit, channels=motion.channels)
 
 
 def write_motion_clip(asset: Asset, motion: ConvertedMotion, clip: str, *, source_name: str, bind: bool) -> None:
-    from pxr import Sdf, UsdGeom, UsdSkel
-
-    root_path = asset.default_prim.GetPath()
-    with asset.controller("motion") as controller:
-        stage = controller.stage
-        UsdGeom.Scope.Define(stage, root_path.AppendChild(MOTION_SCOPE))
-        clip_path = root_path.AppendChild(MOTION_SCOPE).AppendChild(clip)
-        animation = write_animation(
-            stage, clip_path, motion.skeleton.joint_paths(), motion.local_translations, motion.local_rotations
-        )
-        prim = animation.GetPrim()
-        prim.SetCustomDataByKey("vrz:source", source_name)
-        prim.SetCustomDataByKey("vrz:framesPerSecond", float(motion.frames_per_second))
-        prim.SetCustomDataByKey("vrz:frameCount", int(motion.local_rotations.shape[0]))
-        if bind:
-            skel_prim = stage.OverridePrim(root_path.AppendChild(SKELETON_PRIM))
-            UsdSkel.BindingAPI.Apply(skel_prim)
-            UsdSkel.BindingAPI(skel_prim).CreateAnimationSourceRel().SetTargets([Sdf.Path(clip_path)])
+    """The motion as SkelAnimation ``clip``; ``bind`` makes it the Skeleton's animation source."""
+    usd_motion.write_motion_clip(asset, motion.skeleton, clip, motion.local_translations, motion.local_rotations,
+                                 frames_per_second=motion.frames_per_second, source_name=source_name, bind=bind)
 
 
 def write_mannequin_layer(asset: Asset, skeleton: Skeleton, tips, mode: str) -> None:
@@ -245,18 +214,6 @@ def write_mannequin_layer(asset: Asset, skeleton: Skeleton, tips, mode: str) -> 
             mesh,
             custom_data={"vrz:mannequin": mode},
         )
-
-
-def _sdf_type(name: str):
-    from pxr import Sdf
-
-    return Sdf.ValueTypeNames.Find(name)
-
-
-def _uniform():
-    from pxr import Sdf
-
-    return Sdf.VariabilityUniform
 
 
 def import_bvh(path: str | os.PathLike, output_dir: str | os.PathLike, options: ImportBvhOptions = ImportBvhOptions()) -> ImportResult:
@@ -296,20 +253,13 @@ def import_bvh(path: str | os.PathLike, output_dir: str | os.PathLike, options: 
 
 
 def _same_skeleton(existing: Skeleton, incoming: Skeleton) -> str | None:
-    """Why two skeletons differ, or None when clips of one fit the other."""
-    if existing.joint_names != incoming.joint_names:
-        return "joint names differ"
-    if not np.array_equal(existing.parents, incoming.parents):
-        return "hierarchies differ"
-    size = max(existing.height(), 1e-9)
-    deviation = float(np.max(np.abs(existing.rest_translations - incoming.rest_translations))) if existing.joint_count else 0.0
-    if deviation > 1e-3 * size:
-        return f"joint offsets differ by up to {deviation:.4g} m"
-    return None
+    """Why two skeletons differ, or None when clips of one fit the other (:func:`vrz_cli.core.motion.skeleton_mismatch`)."""
+    return skeleton_mismatch(existing.joint_names, existing.parents, existing.rest_translations, incoming.joint_names,
+                             incoming.parents, incoming.rest_translations, size=existing.height())
 
 
 def add_bvh_clip(path: str | os.PathLike, asset_path: str | os.PathLike, options: ImportBvhOptions = ImportBvhOptions()) -> ImportResult:
-    """``--into``: add a BVH file's motion as a new clip of an existing asset with the same skeleton."""
+    """Add a BVH file's motion as a new clip of the existing asset at ``asset_path`` (same skeleton, frame rate)."""
     path = Path(path)
     asset = Asset.open(asset_path)
     bvh_file = bvh_codec.read_bvh(path, lenient=options.lenient)
@@ -319,9 +269,9 @@ def add_bvh_clip(path: str | os.PathLike, asset_path: str | os.PathLike, options
     if not skel_prim:
         raise BadDataError("asset has no skeleton to add clips to", where=asset.root_path)
     existing = read_skeleton(skel_prim)
-    source_scale = skel_prim.GetAttribute("vrz:sourceMetersPerUnit").Get()
+    source_scale = usd_motion.source_meters_per_unit(skel_prim)
     if options.units is None and options.scale is None and source_scale:
-        options = _replace(options, scale=float(source_scale))
+        options = replace(options, scale=source_scale)
     motion = convert_bvh(bvh_file, options)
     reason = _same_skeleton(existing, motion.skeleton)
     if reason:
@@ -331,9 +281,9 @@ def add_bvh_clip(path: str | os.PathLike, asset_path: str | os.PathLike, options
             f"frame rate {motion.frames_per_second:g} fps differs from the asset's {asset.time_codes_per_second:g}", where=path
         )
     clip = options.clip_name or clip_name_for(path)
-    clip_path = asset.default_prim.GetPath().AppendChild(MOTION_SCOPE).AppendChild(clip)
-    if asset.stage.GetPrimAtPath(clip_path) and not options.force:
-        raise UsageError(f"clip {clip!r} exists in the asset (use --force to replace it)", where=asset.root_path)
+    if asset.stage.GetPrimAtPath(usd_motion.clip_path(asset, clip)) and not options.force:
+        raise UsageError(f"clip {clip!r} exists in the asset (use force=True to replace it)", where=asset.root_path,
+                         parameters=("force",))
     write_motion_clip(asset, motion, clip, source_name=path.name, bind=False)
     frames = int(motion.local_rotations.shape[0])
     stage_end = asset.stage.GetEndTimeCode()
@@ -344,13 +294,8 @@ def add_bvh_clip(path: str | os.PathLike, asset_path: str | os.PathLike, options
         frames=frames,
         seconds=frames / motion.frames_per_second,
         frames_per_second=motion.frames_per_second,
-        convention=skel_prim.GetAttribute("hanim:convention").Get() or "",
+        convention=usd_motion.hanim_convention(skel_prim),
         meters_per_unit_source=motion.source_meters_per_unit,
         unit=motion.unit,
+        added=True,
     )
-
-
-def _replace(options: ImportBvhOptions, **changes) -> ImportBvhOptions:
-    from dataclasses import replace
-
-    return replace(options, **changes)

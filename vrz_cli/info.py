@@ -1,122 +1,38 @@
 """``vrz info``: a summary of an asset's layers, joints, clips, meshes, sites and muscles.
 
-The summary is a plain dict (``--json`` prints it); paths in it are relative
-to the asset folder so the output is the same wherever the asset lives.
+The summary is a plain dict (``--json`` prints it, see
+:func:`vrz_cli.usd.asset_info.asset_summary`); prim paths in it are stage
+paths and file names are relative to the asset folder, so the output is the
+same wherever the asset lives.
 """
 
 from __future__ import annotations
 
 import os
+from dataclasses import dataclass
 
-from vrz_cli.usd.schemas import ACTION_LINE, HANIM_HUMANOID_API, HANIM_SITE, MOTION_GRAPH, SPEECH, VISEME_SET_API
-from vrz_cli.usd.stage import Asset
+from vrz_cli.usd.asset_info import asset_summary
+
+
+@dataclass(frozen=True)
+class InfoResult:
+    """``summary``: the asset's summary dict (JSON values)."""
+
+    summary: dict
+
+    def summary_lines(self) -> list[str]:
+        """The summary as aligned text for people, one line per item."""
+        return format_info(self.summary).split("\n")
 
 
 def asset_info(path: str | os.PathLike) -> dict:
-    from pxr import UsdGeom, UsdSkel
+    """The summary dict of the asset at ``path`` (an asset folder or its root layer)."""
+    return asset_summary(path)
 
-    asset = Asset.open(path)
-    stage = asset.stage
-    summary: dict = {
-        "asset": asset.root_path.name,
-        "defaultPrim": str(asset.default_prim.GetPath()) if asset.default_prim else None,
-        "upAxis": str(UsdGeom.GetStageUpAxis(stage)),
-        "metersPerUnit": UsdGeom.GetStageMetersPerUnit(stage),
-        "timeCodesPerSecond": stage.GetTimeCodesPerSecond(),
-        "startTimeCode": stage.GetStartTimeCode(),
-        "endTimeCode": stage.GetEndTimeCode(),
-        "layers": [],
-        "skeletons": [],
-        "clips": [],
-        "meshes": [],
-        "sites": [],
-        "muscles": [],
-        "speech": [],
-        "graphs": [],
-    }
-    for entity in asset.entities():
-        layer = asset.layer(entity)
-        prim_count = 0
 
-        def count(spec_path):
-            nonlocal prim_count
-            if spec_path.IsPrimPath():
-                prim_count += 1
-
-        layer.Traverse(layer.pseudoRoot.path, count)
-        file_path = asset.layer_path(entity)
-        summary["layers"].append({
-            "entity": entity,
-            "file": file_path.name,
-            "bytes": file_path.stat().st_size if file_path.is_file() else None,
-            "prims": prim_count,
-        })
-    fps = stage.GetTimeCodesPerSecond() or 1.0
-    for prim in stage.Traverse():
-        relative = str(prim.GetPath())
-        if prim.IsA(UsdSkel.Skeleton):
-            joints = list(UsdSkel.Skeleton(prim).GetJointsAttr().Get() or [])
-            entry = {"path": relative, "joints": len(joints)}
-            if prim.HasAPI(HANIM_HUMANOID_API):
-                names = list(prim.GetAttribute("hanim:joints").Get() or [])
-                entry.update(
-                    hanimConvention=prim.GetAttribute("hanim:convention").Get() or "",
-                    hanimLoa=prim.GetAttribute("hanim:loa").Get(),
-                    hanimMapped=sum(1 for name in names if name),
-                )
-            animation_source = UsdSkel.BindingAPI(prim).GetAnimationSourceRel()
-            targets = animation_source.GetTargets() if animation_source else []
-            entry["animationSource"] = str(targets[0]) if targets else None
-            summary["skeletons"].append(entry)
-        elif prim.IsA(UsdSkel.Animation):
-            animation = UsdSkel.Animation(prim)
-            times = sorted(set(animation.GetRotationsAttr().GetTimeSamples()) | set(animation.GetTranslationsAttr().GetTimeSamples()))
-            blend_shapes = list(animation.GetBlendShapesAttr().Get() or [])
-            summary["clips"].append({
-                "path": relative,
-                "name": prim.GetName(),
-                "joints": len(animation.GetJointsAttr().Get() or []),
-                "frames": len(times),
-                "start": times[0] if times else None,
-                "end": times[-1] if times else None,
-                "seconds": (times[-1] - times[0] + 1) / fps if times else 0.0,
-                "blendShapes": len(blend_shapes),
-                "source": prim.GetCustomDataByKey("vrz:source"),
-            })
-        elif prim.IsA(UsdGeom.Mesh):
-            mesh = UsdGeom.Mesh(prim)
-            binding = UsdSkel.BindingAPI(prim)
-            blend_shapes = list(binding.GetBlendShapesAttr().Get() or []) if prim.HasAPI(UsdSkel.BindingAPI) else []
-            counts = mesh.GetFaceVertexCountsAttr().Get() or []
-            entry = {
-                "path": relative,
-                "points": len(mesh.GetPointsAttr().Get() or []),
-                "faces": len(counts),
-                "skinned": bool(prim.HasAPI(UsdSkel.BindingAPI) and binding.GetJointIndicesPrimvar().HasAuthoredValue()),
-                "blendShapes": blend_shapes,
-                "uvs": bool(UsdGeom.PrimvarsAPI(mesh).HasPrimvar("st")),
-                "mannequin": prim.GetCustomDataByKey("vrz:mannequin"),
-            }
-            if prim.HasAPI(VISEME_SET_API):
-                entry["visemeSet"] = prim.GetAttribute("viseme:set").Get()
-                entry["visemes"] = sorted(set(prim.GetAttribute("viseme:names").Get() or []))
-            thumbnail = prim.GetCustomDataByKey("vrz:thumbnail")
-            if thumbnail:
-                entry["thumbnail"] = thumbnail
-            summary["meshes"].append(entry)
-        elif prim.GetTypeName() == HANIM_SITE:
-            summary["sites"].append({"name": prim.GetName(), "joint": prim.GetAttribute("hanim:joint").Get(),
-                                     "kind": prim.GetAttribute("hanim:siteKind").Get()})
-        elif prim.GetTypeName() == ACTION_LINE:
-            summary["muscles"].append({"path": relative, "shape": prim.GetAttribute("muscle:shape").Get()})
-        elif prim.GetTypeName() == SPEECH:
-            summary["speech"].append({"path": relative, "text": prim.GetAttribute("speech:text").Get(),
-                                      "engine": prim.GetAttribute("speech:engine").Get()})
-        elif prim.GetTypeName() == MOTION_GRAPH:
-            summary["graphs"].append({"path": relative,
-                                      "nodes": len(prim.GetAttribute("graph:nodeClips").Get() or []),
-                                      "edges": len(prim.GetAttribute("graph:edgeSources").Get() or [])})
-    return summary
+def info(path: str | os.PathLike) -> InfoResult:
+    """Summarise the asset at ``path``."""
+    return InfoResult(asset_summary(path))
 
 
 def format_info(summary: dict) -> str:

@@ -17,7 +17,6 @@ time codes per second. With ``report`` the measurements are written to
 from __future__ import annotations
 
 import json
-import logging
 import time
 import tomllib
 from dataclasses import dataclass
@@ -25,10 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from vrz_cli.core import quat
-from vrz_cli.io.atomic import write_text
-from vrz_cli.errors import BadDataError, UsageError
-from vrz_cli.export_bvh import animation_in_skeleton_order, find_skeleton_prim
+from vrz_cli.core.motion import resample
 from vrz_cli.core.retargeting import (
     cleanup_footskate,
     contact_slip,
@@ -39,10 +35,20 @@ from vrz_cli.core.retargeting import (
     transfer,
 )
 from vrz_cli.core.skeleton import forward_kinematics, partial_forward_kinematics
-from vrz_cli.usd.stage import USDC_THRESHOLD, Asset
-from vrz_cli.usd.skel import MOTION_SCOPE, SKELETON_PRIM, read_animation, read_skeleton, write_animation
-
-logger = logging.getLogger(__name__)
+from vrz_cli.errors import BadDataError, UsageError
+from vrz_cli.io.atomic import write_text
+from vrz_cli.usd.motion import has_time_samples, hanim_joint_names, write_retargeted_clips
+from vrz_cli.usd.skel import (
+    MOTION_SCOPE,
+    SKELETON_PRIM,
+    animation_in_skeleton_order,
+    find_animations,
+    find_clip,
+    find_skeleton_prim,
+    read_animation,
+    read_skeleton,
+)
+from vrz_cli.usd.stage import Asset, motion_layer_format
 
 
 @dataclass(frozen=True)
@@ -62,16 +68,35 @@ class RetargetOptions:
 
 
 @dataclass(frozen=True)
-class RetargetStepResult:
+class RetargetResult:
+    """``asset_path``: the output's root layer; ``clips``: the new clip names;
+    ``report``: ``{"clips": [per-clip measurements]}`` (leg ratio, frames, and
+    with ``reported`` foot slip in m/s, bone-length and end-effector errors)."""
+
     asset_path: Path
     clips: list[str]
     report: dict
+    reported: bool = False
 
-
-def _hanim_names(skel_prim, count: int) -> tuple[str, ...]:
-    attribute = skel_prim.GetAttribute("hanim:joints")
-    names = list(attribute.Get() or []) if attribute else []
-    return tuple(names) if len(names) == count else ("",) * count
+    def summary_lines(self) -> list[str]:
+        lines = []
+        for entry in self.report["clips"]:
+            lines.append(f"{self.asset_path}: clip {entry['clip']}_retargeted ({entry['frames']} frames, "
+                         f"leg ratio {entry['leg_ratio']:.3f})")
+            if self.reported:
+                for side, slip in sorted(entry["foot_slip"].items()):
+                    lines.append(f"  {side} foot slip during contact: {slip['target_before_mps']:.4f} m/s before cleanup, "
+                                 f"{slip['target_after_mps']:.4f} after (source {slip.get('source_mps', float('nan')):.4f})")
+                bones = entry["bone_length_error_m"]
+                bones_text = "bone lengths kept (error < 1e-9 m)" if bones < 1e-9 else f"bone length error {bones:.2e} m"
+                lines.append(f"  {bones_text}, end-effector error {entry['end_effector_error_per_leg_length']:.3f} leg lengths")
+        first = self.report["clips"][0] if self.report["clips"] else {}
+        unmapped = first.get("unmapped_target_joints", [])
+        ambiguous = first.get("ambiguous_target_joints", [])
+        lines.append(f"unmapped target joints ({len(unmapped)}): {', '.join(unmapped) or 'none'}")
+        if ambiguous:
+            lines.append(f"ambiguous target joints ({len(ambiguous)}): {', '.join(ambiguous)}")
+        return lines
 
 
 def load_pair_file(path, source_names, target_names) -> dict[str, str]:
@@ -103,31 +128,12 @@ def load_pair_file(path, source_names, target_names) -> dict[str, str]:
 
 
 def _source_clips(asset: Asset, skel_prim, options: RetargetOptions) -> list:
-    from pxr import UsdSkel
-
-    from vrz_cli.export_bvh import find_clip
-
     if options.all_clips:
-        clips = [prim for prim in asset.stage.Traverse() if prim.IsA(UsdSkel.Animation)]
+        clips = find_animations(asset.stage)
         if not clips:
             raise BadDataError("source asset has no clips", where=asset.root_path)
         return clips
     return [find_clip(asset, skel_prim, options.clip)]
-
-
-def resample(translations: np.ndarray, rotations: np.ndarray, source_rate: float, target_rate: float):
-    """Resample (F, J, ·) joint arrays from ``source_rate`` to ``target_rate`` frames per second."""
-    if abs(source_rate - target_rate) < 1e-9:
-        return translations, rotations
-    duration = (translations.shape[0] - 1) / source_rate
-    times = np.arange(0.0, duration + 0.5 / target_rate, 1.0 / target_rate)
-    position = np.clip(times * source_rate, 0, translations.shape[0] - 1)
-    lower = np.floor(position).astype(np.int64)
-    upper = np.minimum(lower + 1, translations.shape[0] - 1)
-    fraction = (position - lower)[:, None, None]
-    new_translations = translations[lower] + fraction * (translations[upper] - translations[lower])
-    new_rotations = quat.slerp(rotations[lower], rotations[upper], np.broadcast_to(fraction[..., 0], rotations[lower].shape[:-1]))
-    return new_translations, quat.make_continuous(new_rotations)
 
 
 def _ground(positions: np.ndarray, feet: dict, frame_rate: float) -> float:
@@ -138,22 +144,24 @@ def _ground(positions: np.ndarray, feet: dict, frame_rate: float) -> float:
     return float(positions[: max(1, int(frame_rate * 0.5)), ankles, 1].min())
 
 
-def retarget(source_path, target_path, output, options: RetargetOptions = RetargetOptions()) -> RetargetStepResult:
+def retarget(source_path, target_path, output, options: RetargetOptions = RetargetOptions()) -> RetargetResult:
     """Retarget clips of ``source_path`` onto ``target_path``; write the result to ``output``."""
-    from pxr import UsdGeom
-
     source_asset = Asset.open(source_path, only=(SKELETON_PRIM, MOTION_SCOPE))
     target_asset = Asset.open(target_path, only=(SKELETON_PRIM, MOTION_SCOPE))
-    source_prim, target_prim = find_skeleton_prim(source_asset), _target_skeleton(target_asset)
+    source_prim = find_skeleton_prim(source_asset)
+    target_prim = find_skeleton_prim(target_asset, missing="target asset has no skeleton")
     source, target = read_skeleton(source_prim), read_skeleton(target_prim)
     for asset in (source_asset, target_asset):
-        if str(UsdGeom.GetStageUpAxis(asset.stage)) != "Y" or abs(UsdGeom.GetStageMetersPerUnit(asset.stage) - 1.0) > 1e-9:
-            raise UsageError("retarget needs Y-up assets in metres (import with --up-axis Y)", where=asset.root_path)
-    source_hanim, target_hanim = _hanim_names(source_prim, source.joint_count), _hanim_names(target_prim, target.joint_count)
+        if asset.up_axis != "Y" or abs(asset.meters_per_unit - 1.0) > 1e-9:
+            raise UsageError("retarget needs Y-up assets in metres (import with up_axis Y)", where=asset.root_path,
+                             parameters=("up_axis",))
+    source_hanim = hanim_joint_names(source_prim, source.joint_count)
+    target_hanim = hanim_joint_names(target_prim, target.joint_count)
     explicit = load_pair_file(options.mapping_file, source.joint_names, target.joint_names) if options.mapping_file else None
     correspondence = correspond(source.joint_names, source_hanim, target.joint_names, target_hanim, explicit)
     if not correspondence.pairs:
-        raise BadDataError("the skeletons have no joints in common (no shared H-Anim names; give --map)", where=target_asset.root_path)
+        raise BadDataError("the skeletons have no joints in common (no shared H-Anim names; give mapping_file)",
+                           where=target_asset.root_path, parameters=("mapping_file",))
     pairs = correspondence.pairs
     source_root = pairs.get(int(np.flatnonzero(target.parents < 0)[0]), int(np.flatnonzero(source.parents < 0)[0]))
     target_root = next((t for t, s in pairs.items() if s == source_root), int(np.flatnonzero(target.parents < 0)[0]))
@@ -172,8 +180,7 @@ def retarget(source_path, target_path, output, options: RetargetOptions = Retarg
     for clip_prim in _source_clips(source_asset, source_prim, options):
         started = time.perf_counter()
         animation = read_animation(clip_prim)
-        sampled = any(clip_prim.GetAttribute(name).GetNumTimeSamples() for name in ("rotations", "translations"))
-        if not sampled or not animation["joints"]:
+        if not has_time_samples(clip_prim) or not animation["joints"]:
             raise BadDataError("source clip has zero frames", where=str(clip_prim.GetPath()))
         translations, rotations = animation_in_skeleton_order(animation, source.joint_paths(), source)
         if not (np.all(np.isfinite(translations)) and np.all(np.isfinite(rotations))):
@@ -197,7 +204,7 @@ def retarget(source_path, target_path, output, options: RetargetOptions = Retarg
             new_rotations, contacts = cleanup_footskate(target, new_translations, new_rotations, target_feet, target_rate,
                                                         target_leg, target_ground, pose=before_pose)
         elif target_feet:
-            contacts = {side: detect_contacts(before_positions[:, chain[2]], target_rate, target_leg, target_ground)
+            contacts = {side: detect_contacts(before_positions[:, chain[2]], target_rate, target_leg)
                         for side, chain in target_feet.items()}
         seconds = time.perf_counter() - started
         report = {}
@@ -217,15 +224,6 @@ def retarget(source_path, target_path, output, options: RetargetOptions = Retarg
     return _write_output(target_asset, output, target, results, options, correspondence)
 
 
-def _target_skeleton(asset: Asset):
-    from pxr import UsdSkel
-
-    for prim in asset.stage.Traverse():
-        if prim.IsA(UsdSkel.Skeleton):
-            return prim
-    raise BadDataError("target asset has no skeleton", where=asset.root_path)
-
-
 def _measure(source, target, source_positions, before, after, source_feet, target_feet, contacts, source_rate, target_rate,
              source_leg, target_leg, source_ground, leg_ratio, correspondence, target_root: int) -> dict:
     slip = {}
@@ -238,7 +236,7 @@ def _measure(source, target, source_positions, before, after, source_feet, targe
                  "contact_frames": int(flags.sum())}
         if side in source_feet:
             source_ankle = source_positions[:, source_feet[side][2]]
-            source_flags = detect_contacts(source_ankle, source_rate, source_leg, source_ground)
+            source_flags = detect_contacts(source_ankle, source_rate, source_leg)
             entry["source_mps"] = contact_slip(source_ankle, source_flags, source_rate)
             entry["source_scaled_mps"] = entry["source_mps"] * leg_ratio
         slip[side] = entry
@@ -269,45 +267,19 @@ def _measure(source, target, source_positions, before, after, source_feet, targe
     }
 
 
-def _write_output(target_asset: Asset, output: Path, target, results, options: RetargetOptions, correspondence) -> RetargetStepResult:
-    from pxr import Sdf, UsdGeom, UsdSkel
-
-    joint_paths = target.joint_paths()
-    clip_names = []
+def _write_output(target_asset: Asset, output: Path, target, results, options: RetargetOptions, correspondence) -> RetargetResult:
     summary = {"clips": [result[4] for result in results]}
     with Asset.derive(target_asset.root_path, output, force=options.force, only=(SKELETON_PRIM, MOTION_SCOPE)) as asset:
-        root_path = asset.default_prim.GetPath()
         samples = sum(result[2].shape[0] * result[2].shape[1] for result in results)
-        if samples > USDC_THRESHOLD:
+        if motion_layer_format("auto", samples) == "usdc":
             asset.set_layer_format("motion", "usdc")
-        with asset.controller("motion") as controller:
-            stage = controller.stage
-            UsdGeom.Scope.Define(stage, root_path.AppendChild(MOTION_SCOPE))
-            for index, (name, translations, rotations, contacts, report) in enumerate(results):
-                clip_path = root_path.AppendChild(MOTION_SCOPE).AppendChild(f"{name}_retargeted")
-                animation = write_animation(stage, clip_path, joint_paths, translations, rotations)
-                for side, flags in contacts.items():
-                    attribute = animation.GetPrim().CreateAttribute(f"vrz:contact:{side}", Sdf.ValueTypeNames.Bool, custom=True)
-                    with Sdf.ChangeBlock():
-                        for frame, value in enumerate(flags):
-                            attribute.Set(bool(value), float(frame))
-                clip_names.append(clip_path.name)
-                if index == 0:
-                    skel_prim = stage.OverridePrim(_skeleton_path(asset))
-                    UsdSkel.BindingAPI.Apply(skel_prim)
-                    UsdSkel.BindingAPI(skel_prim).CreateAnimationSourceRel().SetTargets([clip_path])
+        skel_path = find_skeleton_prim(asset, missing="target asset has no skeleton").GetPath()
+        clip_names = write_retargeted_clips(asset, skel_path, target.joint_paths(),
+                                            [(name, translations, rotations, contacts)
+                                             for name, translations, rotations, contacts, _ in results])
         longest = max(result[2].shape[0] for result in results)
         asset.update_time_range(0, max(asset.stage.GetEndTimeCode(), longest - 1))
         if options.report:
             write_text(asset.folder / "retarget-report.json", json.dumps(summary, indent=2, sort_keys=True) + "\n")
         root_name = asset.root_path.name
-    return RetargetStepResult(output / root_name, clip_names, summary)
-
-
-def _skeleton_path(asset: Asset):
-    from pxr import UsdSkel
-
-    for prim in asset.stage.Traverse():
-        if prim.IsA(UsdSkel.Skeleton):
-            return prim.GetPath()
-    raise BadDataError("target asset has no skeleton", where=asset.root_path)
+    return RetargetResult(output / root_name, clip_names, summary, reported=options.report)

@@ -53,6 +53,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from vrz_cli.core import quat
+from vrz_cli.core.mesh import SkinnedMesh
 from vrz_cli.errors import BadDataError, UsageError
 from vrz_cli.core.skeleton import Skeleton, forward_kinematics
 
@@ -106,9 +107,14 @@ _MIN_AREA = 1e-9
 _MANNEQUIN_ATLAS_TEXELS = 256
 
 
+MANNEQUIN_PRIM = "Mannequin"
+# Light grey, linear RGB: neutral under any viewer's default light.
+MANNEQUIN_COLOR = (0.72, 0.72, 0.76)
+
+
 @dataclass(frozen=True)
-class MannequinMesh:
-    """A skinned triangle mesh in skel space at the rest pose.
+class MannequinMesh(SkinnedMesh):
+    """The mannequin: a :class:`~vrz_cli.core.mesh.SkinnedMesh` in skel space at the rest pose, plus how it was built.
 
     ``points`` (V, 3) float64 are in the skeleton's units. ``normals`` (V, 3)
     are unit vertex normals. ``triangles`` (T, 3) int64 wind counter-clockwise
@@ -122,22 +128,8 @@ class MannequinMesh:
     ``mode`` is one of :data:`SKIN_MODES`.
     """
 
-    points: np.ndarray
-    normals: np.ndarray
-    triangles: np.ndarray
-    joint_indices: np.ndarray
-    joint_weights: np.ndarray
-    uvs: np.ndarray | None
-    piece_joint: np.ndarray
-    mode: str
-
-    @property
-    def vertex_count(self) -> int:
-        return int(self.points.shape[0])
-
-    @property
-    def triangle_count(self) -> int:
-        return int(self.triangles.shape[0])
+    piece_joint: np.ndarray | None = None
+    mode: str = "smooth"
 
 
 @dataclass(frozen=True)
@@ -250,12 +242,14 @@ def build_mannequin(
         piece_joint = piece_joint[mapping]
     _LOG.debug("mannequin (%s): %d bones, %d vertices, %d triangles", mode, bones.count, len(points), len(triangles))
     return MannequinMesh(
+        name=MANNEQUIN_PRIM,
         points=np.ascontiguousarray(points, dtype=np.float64),
         normals=np.ascontiguousarray(normals, dtype=np.float64),
         triangles=np.ascontiguousarray(triangles, dtype=np.int64),
         joint_indices=np.ascontiguousarray(joint_indices, dtype=np.int64),
         joint_weights=np.ascontiguousarray(joint_weights, dtype=np.float64),
         uvs=None if uvs is None else np.ascontiguousarray(uvs, dtype=np.float64),
+        display_color=MANNEQUIN_COLOR,
         piece_joint=np.ascontiguousarray(piece_joint, dtype=np.int64),
         mode=mode,
     )

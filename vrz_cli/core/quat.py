@@ -15,6 +15,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from vrz_cli.core.vectors import cross
+
 _AXIS_INDEX = {"X": 0, "Y": 1, "Z": 2}
 
 IDENTITY = np.array([0.0, 0.0, 0.0, 1.0])
@@ -63,8 +65,9 @@ def rotate(q: np.ndarray, vectors: np.ndarray) -> np.ndarray:
     vectors = np.asarray(vectors, dtype=np.float64)
     xyz = q[..., :3]
     w = q[..., 3:4]
-    t = 2.0 * np.cross(xyz, vectors)
-    return vectors + w * t + np.cross(xyz, t)
+    # vectors.cross: the same products as np.cross, without its axis handling.
+    t = 2.0 * cross(xyz, vectors)
+    return vectors + w * t + cross(xyz, t)
 
 
 def from_axis_angle(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
@@ -245,3 +248,8 @@ def between_vectors(u: np.ndarray, v: np.ndarray) -> np.ndarray:
         axis /= np.linalg.norm(axis, axis=-1, keepdims=True)
         result = np.where(opposite[..., None], np.concatenate((axis, np.zeros_like(dot)), axis=-1), result)
     return normalize(result)
+
+
+def wrap_angle(angles):
+    """Angles in radians wrapped into [−π, π); a Python float stays a Python float."""
+    return (angles + np.pi) % (2.0 * np.pi) - np.pi

@@ -33,17 +33,15 @@ There is no spacetime optimisation.
 
 from __future__ import annotations
 
-import logging
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
 from vrz_cli.core import ik
+from vrz_cli.core import motion
 from vrz_cli.core import quat
 from vrz_cli.errors import BadDataError
 from vrz_cli.core.skeleton import Skeleton, depth_levels, forward_kinematics, partial_forward_kinematics
-
-logger = logging.getLogger(__name__)
 
 FOOT_CHAINS = {"left": ("l_hip", "l_knee", "l_talocrural"), "right": ("r_hip", "r_knee", "r_talocrural")}
 _BLEND_FRAMES_SECONDS = 0.06
@@ -184,14 +182,14 @@ def leg_length(skeleton: Skeleton, hanim_names) -> float:
     """Mean thigh + shank length (metres) of the skeleton's H-Anim legs, from the rest pose."""
     positions = skeleton.rest_world_positions()
     lookup = {name: index for index, name in enumerate(hanim_names) if name}
-    lengths = []
+    legs = []
     for hip, knee, ankle in FOOT_CHAINS.values():
         if hip in lookup and knee in lookup and ankle in lookup:
             a, b, c = positions[lookup[hip]], positions[lookup[knee]], positions[lookup[ankle]]
-            lengths.append(np.linalg.norm(b - a) + np.linalg.norm(c - b))
-    if not lengths:
+            legs.append((b - a, c - b))
+    if not legs:
         raise BadDataError("skeleton has no H-Anim legs (l_hip/l_knee/l_talocrural) to measure leg length")
-    return float(np.mean(lengths))
+    return motion.leg_length(legs)
 
 
 def foot_joints(hanim_names) -> dict[str, tuple[int, int, int]]:
@@ -199,15 +197,22 @@ def foot_joints(hanim_names) -> dict[str, tuple[int, int, int]]:
     return {side: tuple(lookup[name] for name in chain) for side, chain in FOOT_CHAINS.items() if all(name in lookup for name in chain)}
 
 
-def detect_contacts(ankle_positions: np.ndarray, frames_per_second: float, leg: float, ground: float, *,
-                    height_factor: float = 0.12, speed_factor: float = 0.6) -> np.ndarray:
-    """(F,) booleans: the ankle is within ``height_factor × leg`` of its lowest height above
-    ``ground`` and moves slower than ``speed_factor × leg`` per second."""
-    heights = ankle_positions[:, 1] - ground
-    floor = np.percentile(heights, 5) if len(heights) else 0.0
-    velocity = np.gradient(ankle_positions, axis=0) * frames_per_second if len(ankle_positions) > 1 else np.zeros_like(ankle_positions)
-    speed = np.linalg.norm(velocity, axis=1)
-    return (heights < floor + height_factor * leg) & (speed < speed_factor * leg)
+CONTACT_HEIGHT_FACTOR = 0.12
+"""An ankle is in contact within this many leg lengths of its ground level (:func:`vrz_cli.core.motion.foot_contacts`).
+
+Looser than the motion graphs' 0.06 (:mod:`vrz_cli.graph.contacts`): the
+footskate cleanup pins every frame an ankle is near the floor, and only the
+ankle is tested (no toe), whose height varies more from heel strike to push-off.
+"""
+
+CONTACT_SPEED_FACTOR = 0.6
+"""An ankle in contact moves no faster than this many leg lengths per second."""
+
+
+def detect_contacts(ankle_positions: np.ndarray, frames_per_second: float, leg: float) -> np.ndarray:
+    """(F,) booleans: the ankle (F, 3), metres, is in contact (:func:`vrz_cli.core.motion.foot_contacts` at the retargeting's thresholds)."""
+    return motion.foot_contacts(ankle_positions, frames_per_second, leg, height_factor=CONTACT_HEIGHT_FACTOR,
+                                speed_factor=CONTACT_SPEED_FACTOR)
 
 
 def contact_slip(ankle_positions: np.ndarray, contacts: np.ndarray, frames_per_second: float) -> float:
@@ -217,16 +222,6 @@ def contact_slip(ankle_positions: np.ndarray, contacts: np.ndarray, frames_per_s
         return 0.0
     steps = np.diff(ankle_positions[:, [0, 2]], axis=0)[both]
     return float(np.mean(np.linalg.norm(steps, axis=1)) * frames_per_second)
-
-
-@dataclass
-class RetargetResult:
-    """Retargeted joint-local animation of the target plus the measurements of the report."""
-
-    local_translations: np.ndarray
-    local_rotations: np.ndarray
-    contacts: dict[str, np.ndarray] = field(default_factory=dict)
-    report: dict = field(default_factory=dict)
 
 
 def transfer(source: Skeleton, source_translations: np.ndarray, source_rotations: np.ndarray, target: Skeleton,
@@ -306,7 +301,7 @@ def cleanup_footskate(target: Skeleton, translations: np.ndarray, rotations: np.
     frame_count = rotations.shape[0]
     for side, (hip, knee, ankle) in feet.items():
         ankle_positions = world_positions[:, ankle]
-        flags = detect_contacts(ankle_positions, frames_per_second, leg, ground)
+        flags = detect_contacts(ankle_positions, frames_per_second, leg)
         contacts[side] = flags
         if not np.any(flags):
             continue

@@ -113,6 +113,17 @@ def _geom_bind(geom_bind: np.ndarray | None) -> np.ndarray | None:
     return geom_bind
 
 
+def _skin_inputs(name, vectors, joint_indices, joint_weights, skinning_matrices, geom_bind):
+    """Checked inputs of :func:`skin_points`/:func:`skin_normals`: vectors (V, 3), the flattened
+    (B, J, 4, 4) matrices, their leading shape, the frames per batch, influences and geom bind."""
+    vectors = np.asarray(vectors, dtype=np.float64)
+    if vectors.ndim != 2 or vectors.shape[1] != 3:
+        raise BadDataError(f"{name} must be (V, 3), got shape {vectors.shape!r}")
+    flat, leading, frames_per_batch = _frames_and_vertices(skinning_matrices, len(vectors))
+    joint_indices, joint_weights = _check_influences(joint_indices, joint_weights, len(vectors), flat.shape[1])
+    return vectors, flat, leading, frames_per_batch, joint_indices, joint_weights, _geom_bind(geom_bind)
+
+
 def skin_points(
     points: np.ndarray,
     joint_indices: np.ndarray,
@@ -129,12 +140,9 @@ def skin_points(
     axes broadcast the same way. ``geom_bind`` (4, 4) maps mesh-local points
     into skel space first (identity when None). The result is in skel space.
     """
-    points = np.asarray(points, dtype=np.float64)
-    if points.ndim != 2 or points.shape[1] != 3:
-        raise BadDataError(f"points must be (V, 3), got shape {points.shape!r}")
-    flat, leading, frames_per_batch = _frames_and_vertices(skinning_matrices, len(points))
-    joint_indices, joint_weights = _check_influences(joint_indices, joint_weights, len(points), flat.shape[1])
-    geom_bind = _geom_bind(geom_bind)
+    points, flat, leading, frames_per_batch, joint_indices, joint_weights, geom_bind = _skin_inputs(
+        "points", points, joint_indices, joint_weights, skinning_matrices, geom_bind
+    )
     if geom_bind is not None:
         points = points @ geom_bind[:3, :3].T + geom_bind[:3, 3]
     affine = flat[:, :, :3, :]
@@ -159,12 +167,9 @@ def skin_normals(
     ``normalize(Σ_k w_k · N[j_k] · N_G · n)`` with ``N_G`` from ``geom_bind``.
     Shapes as in :func:`skin_points`. Zero normals stay zero.
     """
-    normals = np.asarray(normals, dtype=np.float64)
-    if normals.ndim != 2 or normals.shape[1] != 3:
-        raise BadDataError(f"normals must be (V, 3), got shape {normals.shape!r}")
-    flat, leading, frames_per_batch = _frames_and_vertices(skinning_matrices, len(normals))
-    joint_indices, joint_weights = _check_influences(joint_indices, joint_weights, len(normals), flat.shape[1])
-    geom_bind = _geom_bind(geom_bind)
+    normals, flat, leading, frames_per_batch, joint_indices, joint_weights, geom_bind = _skin_inputs(
+        "normals", normals, joint_indices, joint_weights, skinning_matrices, geom_bind
+    )
     if geom_bind is not None:
         normals = normals @ _normal_matrices(geom_bind[None, :3, :3])[0].T
     normal_matrices = _normal_matrices(flat[:, :, :3, :3])

@@ -8,7 +8,12 @@ write the original unit back.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 
+import numpy as np
+
+from vrz_cli.core import quat
+from vrz_cli.core.skeleton import forward_kinematics
 from vrz_cli.errors import UsageError
 
 # Metres per unit. "cmu" is the unit of the CMU MotionBuilder-friendly BVH
@@ -27,12 +32,12 @@ _TYPICAL_HEIGHT_M = 1.65
 
 
 def meters_per_unit(units: str | None, scale: float | None) -> float | None:
-    """Metres per file unit from ``--units``/``--scale``; None means detect."""
+    """Metres per file unit from a unit name (``units``) or a factor (``scale``); None means detect."""
     if units is not None and scale is not None:
-        raise UsageError("give --units or --scale, not both")
+        raise UsageError(f"give units or scale, not both (got units={units!r}, scale={scale!r})", parameters=("units", "scale"))
     if scale is not None:
         if not (scale > 0 and math.isfinite(scale)):
-            raise UsageError(f"--scale must be a positive number, got {scale!r}")
+            raise UsageError(f"scale must be a positive number, got {scale!r}", parameters=("scale",))
         return float(scale)
     if units is None or units == "auto":
         return None
@@ -51,3 +56,25 @@ def detect_unit(height_in_file_units: float) -> tuple[str, float]:
         return "m", 1.0
     best = min(UNITS.items(), key=lambda item: abs(math.log(height_in_file_units * item[1] / _TYPICAL_HEIGHT_M)))
     return best
+
+
+def rest_extent(parents, offsets, end_sites: Iterable[tuple[int, np.ndarray]] = ()) -> float:
+    """Largest side of the bounding box of a rest pose's joints and end sites, in file units.
+
+    ``parents`` (J,) indexes each joint's parent (-1 for roots, parents
+    first); ``offsets`` (J, 3) are the joints' rest translations, with
+    identity rest rotations (BVH); ``end_sites`` are ``(parent joint,
+    offset (3,))`` pairs. The largest side, not the vertical one, so the
+    measure does not depend on the up axis or on a rest pose that is not
+    standing upright. Fewer than two points give 0.
+    """
+    parents = np.asarray(parents)
+    offsets = np.asarray(offsets, dtype=np.float64)
+    _, positions = forward_kinematics(parents, quat.identity((1, len(parents))), offsets[None])
+    points = positions[0]
+    tips = [points[parent] + np.asarray(offset, dtype=np.float64) for parent, offset in end_sites]
+    if tips:
+        points = np.concatenate((points, np.array(tips)))
+    if len(points) < 2:
+        return 0.0
+    return float(np.max(points.max(axis=0) - points.min(axis=0)))

@@ -1,9 +1,9 @@
 """Search and synthesis on motion graphs: navigation, pose and style queries by A*.
 
-Conventions as in :mod:`vrz_cli.graph.motion_graph`: Y up, metres, seconds,
+Conventions as in :mod:`vrz_cli.graph.clip`: Y up, metres, seconds,
 radians, quaternions x, y, z, w. The humanoid starts with the start node's
 root frame (heading and horizontal position of its root, see
-:func:`vrz_cli.graph.motion_graph.root_frames`) placed at ``start_position``
+:func:`vrz_cli.graph.clip.root_frames`) placed at ``start_position``
 (x, z) with ``start_heading`` (default: the origin and heading 0, so the
 start node's root twist about Y is taken as the world's zero; which way the
 body then walks depends on the clip's root axes).
@@ -27,6 +27,10 @@ binned by root cell (``cell`` metres) and heading (15°); each bin admits
 multi-pass unfolding then restarts from the state that came closest and
 repeats until the goal is met, nothing improves or ``max_passes`` is spent.
 An unreachable goal yields the best path found and its residual error.
+
+The module is longer than most (about 880 lines) because the A*, its root-path
+tables and the motion assembly share those tables; the evaluation over a
+grid of goals is :mod:`vrz_cli.graph.evaluate`.
 """
 
 from __future__ import annotations
@@ -40,22 +44,20 @@ from dataclasses import dataclass
 import numpy as np
 
 from vrz_cli.errors import UsageError
-from vrz_cli.graph.motion_graph import (
-    MotionGraph,
-    _JointFrames,
-    _apply_rigid_to_root,
-    _blend_at,
-    _feature_distance,
-    _resolve_weights,
-    blend_transition,
+from vrz_cli.core.quat import wrap_angle
+from vrz_cli.graph.blend import blend_at, blend_transition
+from vrz_cli.graph.clip import (
+    JointFrames,
+    apply_rigid_to_root,
     compose_rigid,
     heading_and_tilt,
     invert_rigid,
-    posture_features,
     root_frames,
     sample_clip,
     smoothstep,
 )
+from vrz_cli.graph.features import feature_distance, posture_features, resolve_weights
+from vrz_cli.graph.graph import MotionGraph
 
 logger = logging.getLogger(__name__)
 
@@ -66,8 +68,6 @@ __all__ = [
     "Synthesis",
     "synthesize",
     "assemble_motion",
-    "NavigationErrorGrid",
-    "navigation_error_grid",
 ]
 
 _HEADING_BIN = math.radians(15.0)
@@ -216,7 +216,7 @@ class _SearchGraph:
             paths[clip_samples] = compose_rigid(invert_rigid(start_frames[edge_of]), world)
         blend_samples = kinds[owner]
         if np.any(blend_samples):
-            root = _JointFrames.of(graph.clips, [graph.clips[0].root_joint])
+            root = JointFrames.of(graph.clips, [graph.clips[0].root_joint])
             edge_of = owner[blend_samples]
             window = np.array([edges[index].blend_window for index in range(count)])[edge_of]
             offset = position[blend_samples] / 4.0 * window
@@ -253,7 +253,7 @@ class _SearchGraph:
             cached = []
             for macro in candidates:
                 if not any(abs(macro.end[1] - kept.end[1]) < 0.25 and abs(macro.end[2] - kept.end[2]) < 0.25
-                           and abs(_wrap(macro.end[0] - kept.end[0])) < _HEADING_BIN / 2 and abs(macro.duration - kept.duration) < 0.1
+                           and abs(wrap_angle(macro.end[0] - kept.end[0])) < _HEADING_BIN / 2 and abs(macro.duration - kept.duration) < 0.1
                            for kept in cached):
                     cached.append(macro)
             self.macros[node] = cached
@@ -300,8 +300,8 @@ class _SearchGraph:
         )
 
 
-def _root_table_frames(table: _JointFrames, clip_index: np.ndarray, times: np.ndarray) -> np.ndarray:
-    """Root (heading, x, z) at times of clips, sampled as :func:`vrz_cli.graph.motion_graph.sample_clip` does."""
+def _root_table_frames(table: JointFrames, clip_index: np.ndarray, times: np.ndarray) -> np.ndarray:
+    """Root (heading, x, z) at times of clips, sampled as :func:`vrz_cli.graph.clip.sample_clip` does."""
     translations, rotations = table.sample(clip_index, times)
     heading, _ = heading_and_tilt(rotations[:, 0])
     return np.stack((heading, translations[:, 0, 0], translations[:, 0, 2]), axis=-1)
@@ -321,10 +321,6 @@ def _tables(graph: MotionGraph) -> _SearchGraph:
 def _compose(first: tuple[float, float, float], second: tuple[float, float, float]) -> tuple[float, float, float]:
     cosine, sine = math.cos(first[0]), math.sin(first[0])
     return (first[0] + second[0], first[1] + cosine * second[1] + sine * second[2], first[2] - sine * second[1] + cosine * second[2])
-
-
-def _wrap(angle: float) -> float:
-    return (angle + math.pi) % (2.0 * math.pi) - math.pi
 
 
 # ---------------------------------------------------------------------------
@@ -347,14 +343,14 @@ def _navigation_error(frame, query: NavigationQuery, xi: float) -> tuple[float, 
     distance = math.hypot(frame[1] - query.x, frame[2] - query.z)
     if query.heading is None:
         return distance, distance, 0.0
-    heading_error = abs(_wrap(query.heading - frame[0]))
+    heading_error = abs(wrap_angle(query.heading - frame[0]))
     return xi * distance + (1.0 - xi) * heading_error, distance, heading_error
 
 
 def _met(frame, query: NavigationQuery) -> bool:
     if math.hypot(frame[1] - query.x, frame[2] - query.z) > query.tolerance:
         return False
-    return query.heading is None or abs(_wrap(query.heading - frame[0])) <= query.heading_tolerance
+    return query.heading is None or abs(wrap_angle(query.heading - frame[0])) <= query.heading_tolerance
 
 
 def _cut_along(macro: _Macro, world, query: NavigationQuery, xi: float):
@@ -584,7 +580,7 @@ def _pose_search(graph: MotionGraph, start_node: int, query: PoseQuery, *, quali
         raise UsageError(f"pose query names clip {query.clip!r} frame {query.frame!r}, not in the graph's clips")
     threshold = float(graph.parameters["threshold"] if query.threshold is None else query.threshold)
     parameters = graph.parameters
-    weights = _resolve_weights(graph.clips[0], np.array(parameters["joint_weights"]))
+    weights = resolve_weights(graph.clips[0], np.array(parameters["joint_weights"]))
     rate = float(parameters["analysis_rate"])
     target_clip = graph.clips[query.clip]
     target = posture_features(target_clip, np.array([query.frame / target_clip.frames_per_second]), joint_weights=weights,
@@ -596,7 +592,7 @@ def _pose_search(graph: MotionGraph, start_node: int, query: PoseQuery, *, quali
         clip = graph.clips[clip_index]
         features = posture_features(clip, np.arange(clip.frame_count) / clip.frames_per_second, joint_weights=weights,
                                     velocity_weight=float(parameters["velocity_weight"]), velocity_step=1.0 / rate)
-        distances[clip_index] = _feature_distance(features, np.arange(clip.frame_count), target,
+        distances[clip_index] = feature_distance(features, np.arange(clip.frame_count), target,
                                                   np.zeros(clip.frame_count, dtype=np.int64))
     best = None
     fallback = None
@@ -741,7 +737,7 @@ def assemble_motion(
             root = graph.clips[0].root_joint
             translations = np.array(translations)
             rotations = np.array(rotations)
-            translations[:, root], rotations[:, root] = _apply_rigid_to_root(placement, translations[:, root], rotations[:, root])
+            translations[:, root], rotations[:, root] = apply_rigid_to_root(placement, translations[:, root], rotations[:, root])
             pieces_t.append(translations)
             pieces_r.append(rotations)
         if is_last:
@@ -762,12 +758,12 @@ def assemble_motion(
         if edge.kind == "clip":
             closing_t, closing_r = sample_clip(clip, np.array([source_frame / clip.frames_per_second + play]))
         else:
-            closing_t, closing_r, _ = _blend_at(
+            closing_t, closing_r, _ = blend_at(
                 clip, source_frame, graph.clips[int(graph.node_clips[edge.target])], int(graph.node_frames[edge.target]),
                 np.array([play]), edge.blend_window, np.asarray(edge.alignment), edge.pin_joint, edge.pin_duration)
     root = graph.clips[0].root_joint
     closing_t, closing_r = np.array(closing_t), np.array(closing_r)
-    closing_t[:, root], closing_r[:, root] = _apply_rigid_to_root(placement, closing_t[:, root], closing_r[:, root])
+    closing_t[:, root], closing_r[:, root] = apply_rigid_to_root(placement, closing_t[:, root], closing_r[:, root])
     pieces_t.append(closing_t)
     pieces_r.append(closing_r)
     translations = np.concatenate(pieces_t)
@@ -885,59 +881,3 @@ def _path_end(tables: _SearchGraph, path, stop_time, start_world) -> tuple[float
             return _compose(frame, tuple(edge_path[sample]))
         frame = _compose(frame, tuple(tables.displacement[edge_index]))
     return frame
-
-
-# ---------------------------------------------------------------------------
-# Evaluation
-
-
-@dataclass(frozen=True, eq=False)
-class NavigationErrorGrid:
-    """Navigation errors over a grid of goals around the start.
-
-    ``x`` (R,) and ``z`` (R,) are the goal coordinates in metres; ``errors``
-    (R, R) the final root distance to goal (x[j], z[i]) at ``errors[i, j]``,
-    metres (a heat map with z down the rows). ``mean_error`` is their mean,
-    ``reached`` the fraction of goals met within ``tolerance``.
-    """
-
-    x: np.ndarray
-    z: np.ndarray
-    errors: np.ndarray
-    mean_error: float
-    reached: float
-    tolerance: float
-
-
-def navigation_error_grid(
-    graph: MotionGraph,
-    *,
-    extent: float = 20.0,
-    resolution: int = 9,
-    start_node: int = 0,
-    tolerance: float = 0.3,
-    **search_options,
-) -> NavigationErrorGrid:
-    """Navigate from the origin to every goal of a ``resolution`` × ``resolution`` grid.
-
-    The goals span a square of side ``extent`` metres centred on the start
-    (x and z from −extent/2 to +extent/2). The humanoid starts at the origin
-    with heading 0. Errors are the final horizontal root distances in metres,
-    computed from the edges' root paths (``motion=False``).
-    """
-    if not (extent > 0.0 and math.isfinite(extent)):
-        raise UsageError(f"extent must be a positive number of metres, got {extent!r}")
-    if int(resolution) < 1:
-        raise UsageError(f"resolution must be at least 1, got {resolution!r}")
-    count = int(resolution)
-    axis = np.linspace(-0.5 * extent, 0.5 * extent, count) if count > 1 else np.zeros(1)
-    errors = np.zeros((count, count))
-    reached = 0
-    for row, goal_z in enumerate(axis):
-        for column, goal_x in enumerate(axis):
-            answer = synthesize(graph, NavigationQuery(float(goal_x), float(goal_z), tolerance=tolerance),
-                                start_node=start_node, motion=False, **search_options)
-            errors[row, column] = answer.position_error
-            reached += answer.reached
-    return NavigationErrorGrid(x=axis.copy(), z=axis.copy(), errors=errors, mean_error=float(errors.mean()),
-                               reached=reached / errors.size, tolerance=float(tolerance))

@@ -39,6 +39,7 @@ import unicodedata
 import numpy as np
 
 from vrz_cli.errors import BadDataError, ExternalToolError, UsageError
+from vrz_cli.speech import visemes
 from vrz_cli.speech.tts import Utterance, contiguous_timeline, phones_from_arrays, read_wav
 
 logger = logging.getLogger(__name__)
@@ -77,8 +78,12 @@ def _decoder():
     return _DECODER
 
 
-def resample(samples: np.ndarray, source_rate: int, target_rate: int) -> np.ndarray:
-    """Band-limited resampling by FFT (whole signal at once); float64 out."""
+def resample_audio(samples: np.ndarray, source_rate: int, target_rate: int) -> np.ndarray:
+    """Audio ``samples`` (1-D, any dtype) at ``source_rate`` resampled to ``target_rate`` (samples per second).
+
+    Band-limited, by FFT over the whole signal at once: frequencies above the
+    lower Nyquist limit are dropped. float64 out, in the input's amplitude units.
+    """
     samples = np.asarray(samples, dtype=np.float64)
     if source_rate == target_rate or len(samples) == 0:
         return samples.copy()
@@ -103,24 +108,19 @@ def _ensure_pronunciations(decoder, words: list[str], where) -> None:
     missing = sorted({word for word in words if decoder.lookup_word(word) is None})
     if not missing:
         return
-    from vrz_cli.speech import visemes
+    # eSpeak (ctypes) is loaded only for words the aligner's dictionary lacks.
+    from vrz_cli.speech import espeak as tts_espeak
 
-    try:
-        from vrz_cli.speech import espeak as tts_espeak
-    except ImportError:  # pragma: no cover - tts_espeak is part of vrz
-        tts_espeak = None
     unknown = []
     for word in missing:
-        arpabet: list[str] = []
-        if tts_espeak is not None:
-            try:
-                mnemonics = tts_espeak.text_to_phonemes(word)
-            except ExternalToolError:
-                mnemonics = []
-            arpabet = [phone for phone in visemes.to_arpabet(mnemonics, "espeak") if phone not in ("SIL", "Q")]
-            # Phones CMUdict's model does not have.
-            arpabet = [{"DX": "D", "AX": "AH", "AXR": "ER", "EL": "L", "EM": "M", "EN": "N", "IX": "IH",
-                        "UX": "UW", "HV": "HH", "NX": "N"}.get(phone, phone) for phone in arpabet]
+        try:
+            mnemonics = tts_espeak.text_to_phonemes(word)
+        except ExternalToolError:
+            mnemonics = []
+        arpabet = [phone for phone in visemes.to_arpabet(mnemonics, "espeak") if phone not in ("SIL", "Q")]
+        # Phones CMUdict's model does not have.
+        arpabet = [{"DX": "D", "AX": "AH", "AXR": "ER", "EL": "L", "EM": "M", "EN": "N", "IX": "IH",
+                    "UX": "UW", "HV": "HH", "NX": "N"}.get(phone, phone) for phone in arpabet]
         if arpabet:
             decoder.add_word(word, " ".join(arpabet), True)
             logger.debug("pronunciation of %r from eSpeak: %s", word, " ".join(arpabet))
@@ -170,7 +170,7 @@ def align(wav_path: str | os.PathLike, text: str) -> Utterance:
     if len(samples) < sample_rate * 0.05:
         raise BadDataError(f"the recording is too short to align ({len(samples)!r} samples)", where=wav_path)
     duration = len(samples) / float(sample_rate)
-    samples16 = resample(samples, sample_rate, MODEL_SAMPLE_RATE)
+    samples16 = resample_audio(samples, sample_rate, MODEL_SAMPLE_RATE)
     padding = np.zeros(int(PADDING_SECONDS * MODEL_SAMPLE_RATE))
     padded = np.clip(np.round(np.concatenate((padding, samples16, padding))), -32768, 32767).astype("<i2")
     audio_bytes = padded.tobytes()

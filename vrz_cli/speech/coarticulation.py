@@ -28,7 +28,12 @@ the last frame at or before the audio's end. The visual track leads the audio
 by :attr:`CoarticulationOptions.offset_seconds`: the visual lead (0–40 ms)
 plus the video latency, minus the audio latency and the sound's travel time
 to the listener (``distance / 343 m/s``). A viseme whose sound starts at audio
-time ``T`` is shown from ``T − offset``.
+time ``T`` is shown from ``T − offset``; :func:`speech_curves` adds the
+pre-roll frames that let the first sound's mouth shape lead it.
+
+**Blend-shape weights.** :func:`target_weights` turns viseme curves (and an
+emotion's envelope) into per-frame weights of the blend shapes of one or more
+faces, through each face's viseme mapping (:class:`~vrz_cli.speech.visemes.FaceTargets`).
 """
 
 from __future__ import annotations
@@ -43,7 +48,9 @@ from typing import Mapping
 import numpy as np
 
 from vrz_cli.errors import UsageError
-from vrz_cli.speech.visemes import VISEME_15_TO_9, VISEMES_9, VISEMES_15, VisemeTrack, viseme_track
+from vrz_cli.speech.visemes import (
+    VISEME_15_TO_9, VISEMES_9, VISEMES_15, FaceTargets, VisemeTrack, target_curves, utterance_viseme_track, viseme_track,
+)
 
 logger = logging.getLogger(__name__)
 
@@ -416,3 +423,78 @@ def emotion_curve(
     target_weights = np.array([weight for _, weight in resolved], dtype=np.float64)
     weights = envelope[:, None] * target_weights[None, :]
     return EmotionCurve(emotion, targets, target_weights, float(frames_per_second), envelope, weights)
+
+
+
+# --------------------------------------------------------------------------- utterances and faces
+
+
+def speech_curves(utterance, coarticulation: CoarticulationOptions) -> tuple[VisemeCurves, int]:
+    """Viseme curves of ``utterance`` with a pre-roll for the visual lead: ``(curves, preroll_frames)``.
+
+    A viseme heard at audio time ``T`` is shown from ``T − offset``, so with a
+    positive offset the first sound's mouth shape starts before the audio
+    does. The curves therefore begin ``preroll_frames = ceil(offset · fps)``
+    frames before the audio (a silence; none for a negative offset); frame
+    ``f`` is at audio time ``(f − preroll_frames) / fps`` seconds and the
+    last frame is the last one at or before the audio's end.
+    """
+    fps = float(coarticulation.frames_per_second)
+    preroll_frames = max(0, int(math.ceil(coarticulation.offset_seconds * fps - 1e-9)))
+    track = utterance_viseme_track(utterance)
+    if preroll_frames == 0:
+        return viseme_curves(track, coarticulation, duration_seconds=utterance.duration), 0
+    preroll = preroll_frames / fps
+    shifted = VisemeTrack(
+        ("sil",) + tuple(track.visemes),
+        np.concatenate(([0.0], np.asarray(track.starts) + preroll)),
+        np.concatenate(([preroll], np.asarray(track.ends) + preroll)),
+        np.concatenate(([-1], np.asarray(track.phone_index))),
+        track.viseme_set,
+    )
+    return viseme_curves(shifted, coarticulation, duration_seconds=utterance.duration + preroll), preroll_frames
+
+
+def target_weights(curves: VisemeCurves, faces: list[FaceTargets], *, emotion: str | None, emotion_intensity: float,
+                   duration_seconds: float, leading_names=(), leading_weights=None) -> tuple[tuple[str, ...], np.ndarray]:
+    """Per-frame weights of every blend shape of ``faces``: ``(names, (frames, len(names)))``.
+
+    ``names`` are ``leading_names`` (channels an animation already has), then
+    each face's blend shapes not yet listed. A name shared by several faces
+    gets the largest of their weights; ``emotion`` (shown at
+    ``emotion_intensity`` over ``duration_seconds``) adds its expression
+    targets on top, and everything is clipped to [0, 1]. Leading channels
+    that are no blend shape of ``faces`` keep ``leading_weights`` (frames,
+    len(leading_names)), or 0. A face's channels start from its default
+    weights (glTF imports record them), so shapes the speech does not drive
+    keep their resting value. Frames are those of ``curves``.
+    """
+    leading = list(dict.fromkeys(str(name) for name in leading_names))
+    names = list(leading)
+    for face in faces:
+        names.extend(name for name in face.blend_shapes if name not in names)
+    names = list(dict.fromkeys(names))
+    column = {name: index for index, name in enumerate(names)}
+    weights = np.zeros((curves.frame_count, len(names)))
+    if leading_weights is not None:
+        owned = {name for face in faces for name in face.blend_shapes}
+        kept = [index for index, name in enumerate(leading) if name not in owned]
+        weights[:, kept] = np.asarray(leading_weights, dtype=np.float64)[:, kept]
+    for face in faces:
+        columns = np.array([column[name] for name in face.blend_shapes], dtype=np.int64)
+        face_weights = target_curves(curves.weights, face.mapping, face.blend_shapes)
+        if len(face.default_weights) == len(face.blend_shapes):
+            face_weights = np.maximum(face_weights, np.asarray(face.default_weights, dtype=np.float64))
+        weights[:, columns] = np.maximum(weights[:, columns], face_weights)
+    if emotion is not None:
+        shown = np.zeros_like(weights)
+        for face in faces:
+            expression = emotion_curve(emotion, face.blend_shapes, duration_seconds,
+                                       frames_per_second=curves.frames_per_second, intensity=emotion_intensity)
+            if len(expression.targets) == 0:
+                continue
+            columns = np.array([column[name] for name in expression.targets], dtype=np.int64)
+            frames = min(expression.weights.shape[0], weights.shape[0])
+            shown[:frames, columns] = np.maximum(shown[:frames, columns], expression.weights[:frames])
+        weights = weights + shown
+    return tuple(names), np.clip(weights, 0.0, 1.0)

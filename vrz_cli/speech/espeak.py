@@ -41,6 +41,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from vrz_cli.errors import ExternalToolError, UsageError
+from vrz_cli.speech import visemes
 from vrz_cli.speech.tts import SynthesisChunk, contiguous_timeline
 
 logger = logging.getLogger(__name__)
@@ -365,8 +366,6 @@ def synthesize_chunk(
     :class:`ExternalToolError`). With ``correct_stops`` (default) stop onsets
     are moved back over their closure (:func:`correct_stop_onsets`).
     """
-    from vrz_cli.speech import visemes
-
     voice = voice or DEFAULT_VOICE
     with EspeakSession(library) as session:
         samples, event_samples, event_symbols = session.synthesize_raw(text, voice)

@@ -42,15 +42,13 @@ random: equal input gives byte-equal output.
 
 from __future__ import annotations
 
-import logging
 from dataclasses import dataclass
 from types import MappingProxyType
 
 import numpy as np
 
+from vrz_cli.core.mesh import BlendShapes, SkinnedMesh
 from vrz_cli.errors import BadDataError, UsageError
-
-logger = logging.getLogger(__name__)
 
 FACE_PRIM = "SpeechFace"
 
@@ -144,39 +142,6 @@ class HeadFrame:
     def basis(self) -> np.ndarray:
         """(3, 3) rows lateral, up, forward: ``skel = centre + head_coordinates @ basis``."""
         return np.stack((self.lateral, self.up, self.forward))
-
-
-@dataclass(frozen=True)
-class FaceMesh:
-    """The generated head, ready for :func:`vrz_cli.usd.integument.write_skinned_mesh`.
-
-    ``points``/``normals`` (V, 3) skel space at the bind pose, stage units;
-    ``triangles`` (T, 3) counter-clockwise seen from outside; ``joint_indices``
-    and ``joint_weights`` (V, 1): the head joint with weight 1. Blend shape
-    ``k`` moves points ``blend_shape_indices[k]`` by ``blend_shape_offsets[k]``
-    (skel space, stage units, full weight).
-    """
-
-    name: str
-    points: np.ndarray
-    normals: np.ndarray
-    triangles: np.ndarray
-    joint_indices: np.ndarray
-    joint_weights: np.ndarray
-    blend_shape_names: tuple[str, ...]
-    blend_shape_indices: tuple[np.ndarray, ...]
-    blend_shape_offsets: tuple[np.ndarray, ...]
-    head: HeadFrame
-    head_joint: int
-    display_color: tuple[float, float, float] = (0.80, 0.66, 0.58)
-    uvs: np.ndarray | None = None
-
-    def dense_offsets(self, name: str) -> np.ndarray:
-        """(V, 3) offsets of blend shape ``name``, zero where it does not move a point."""
-        index = self.blend_shape_names.index(name)
-        dense = np.zeros_like(self.points)
-        dense[self.blend_shape_indices[index]] = self.blend_shape_offsets[index]
-        return dense
 
 
 # --------------------------------------------------------------------------- head joint and bone
@@ -460,8 +425,15 @@ def signed_volume(points: np.ndarray, triangles: np.ndarray) -> float:
     return float(np.einsum("ij,ij->i", corners[:, 0], np.cross(corners[:, 1], corners[:, 2])).sum() / 6.0)
 
 
-def build_face(head: HeadFrame, head_joint: int, options: FaceOptions | None = None) -> FaceMesh:
-    """The parametric head placed at ``head`` and bound rigidly to ``head_joint``."""
+def build_face(head: HeadFrame, head_joint: int, options: FaceOptions | None = None) -> SkinnedMesh:
+    """The parametric head placed at ``head`` and bound rigidly to ``head_joint``.
+
+    ``points``/``normals`` (V, 3) are skel space at the bind pose, stage
+    units; ``triangles`` (T, 3) wind counter-clockwise seen from outside;
+    ``joint_indices``/``joint_weights`` (V, 1) are the head joint with
+    weight 1. The blend shapes (:data:`FACE_BLEND_SHAPES`) leave exactly zero
+    offsets where they move a point by less than a small fraction of the head.
+    """
     options = options or FaceOptions()
     theta, phi, triangles = sphere_grid(options.segments, options.rings)
     surface = _Surface(theta, phi)
@@ -472,56 +444,22 @@ def build_face(head: HeadFrame, head_joint: int, options: FaceOptions | None = N
     if signed_volume(points, triangles) < 0.0:  # pragma: no cover - sphere_grid winds outwards
         triangles = triangles[:, ::-1].copy()
     tolerance = _SPARSE_TOLERANCE * float(scale.max())
-    names, indices, offsets = [], [], []
+    names, offsets = [], []
     for name, displacement in _blend_shape_displacements(surface, neutral).items():
         skel_offsets = (displacement * scale) @ basis
-        moved = np.flatnonzero(np.linalg.norm(skel_offsets, axis=1) > tolerance)
+        still = np.linalg.norm(skel_offsets, axis=1) <= tolerance
+        skel_offsets[still] = 0.0
         names.append(name)
-        indices.append(moved.astype(np.int64))
-        offsets.append(skel_offsets[moved])
+        offsets.append(skel_offsets)
     count = len(points)
-    return FaceMesh(
+    return SkinnedMesh(
         name=FACE_PRIM,
         points=points,
         normals=vertex_normals(points, triangles),
         triangles=triangles,
         joint_indices=np.full((count, 1), int(head_joint), dtype=np.int64),
         joint_weights=np.ones((count, 1)),
-        blend_shape_names=tuple(names),
-        blend_shape_indices=tuple(indices),
-        blend_shape_offsets=tuple(offsets),
-        head=head,
-        head_joint=int(head_joint),
         display_color=options.display_color,
+        blend_shapes=BlendShapes(tuple(names), np.stack(offsets)),
     )
 
-
-# --------------------------------------------------------------------------- USD
-
-
-def write_face(stage, mesh_path, skel_path, face: FaceMesh):
-    """Define the face Mesh at ``mesh_path``, skinned to ``skel_path``, with its BlendShape children.
-
-    The mesh gets ``skel:blendShapes`` (the names) and ``skel:blendShapeTargets``
-    (the BlendShape prims, one child per name); authoring goes to the stage's
-    current EditTarget. The VisemeSetAPI is the caller's (see
-    :func:`vrz_cli.speech_sync.apply_viseme_set`).
-    """
-    from pxr import Sdf, UsdSkel, Vt
-
-    from vrz_cli.usd.integument import write_skinned_mesh
-    from vrz_cli.core.precision import snap
-
-    mesh = write_skinned_mesh(stage, mesh_path, skel_path, face, custom_data={"vrz:generatedFace": True},
-                              display_color=face.display_color)
-    binding = UsdSkel.BindingAPI(mesh.GetPrim())
-    targets = []
-    for name, indices, offsets in zip(face.blend_shape_names, face.blend_shape_indices, face.blend_shape_offsets):
-        shape_path = Sdf.Path(mesh_path).AppendChild(name)
-        shape = UsdSkel.BlendShape.Define(stage, shape_path)
-        shape.CreateOffsetsAttr(Vt.Vec3fArray.FromNumpy(snap(offsets)))
-        shape.CreatePointIndicesAttr(Vt.IntArray.FromNumpy(np.ascontiguousarray(indices, dtype=np.int32)))
-        targets.append(shape_path)
-    binding.CreateBlendShapesAttr(Vt.TokenArray(list(face.blend_shape_names)))
-    binding.CreateBlendShapeTargetsRel().SetTargets(targets)
-    return mesh

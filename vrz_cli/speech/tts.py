@@ -10,10 +10,12 @@ utterance's ``phone_set``: ``"espeak"`` (eSpeak NG mnemonics), ``"radio"`` and
 ``"mrpa"`` (Festival), ``"sampa"`` (MBROLA) or ``"arpabet"`` (CMUdict, as
 pocketsphinx reports them); :mod:`vrz_cli.speech.visemes` maps each to visemes.
 
-Engines are functions ``(text, voice) -> SynthesisChunk`` in modules imported
-lazily on first use, so ``import vrz_cli`` never loads a speech library:
-``"espeak"`` (in process), ``"festival"`` (warm server) and
-``"festival-batch"`` (one cold process per chunk). :func:`synthesize` splits
+Engines are functions ``(text, voice) -> SynthesisChunk`` found by name in the
+registry of :mod:`vrz_cli.speech.engines` (:func:`register_engine`,
+:func:`available_engines`, :func:`engine_function`, re-exported here); the
+built-in ``"espeak"`` (in process), ``"festival"`` (warm server) and
+``"festival-batch"`` (one cold process per chunk) are imported on first use,
+so ``import vrz_cli`` never loads a speech library. :func:`synthesize` splits
 long text into sentence chunks, synthesises them one by one and joins audio and
 phones with exact time offsets (whole samples).
 """
@@ -21,7 +23,6 @@ phones with exact time offsets (whole samples).
 from __future__ import annotations
 
 import functools
-import importlib
 import io
 import logging
 import os
@@ -29,11 +30,17 @@ import re
 import struct
 import wave
 from dataclasses import dataclass
-from types import MappingProxyType
 
 import numpy as np
 
 from vrz_cli.errors import BadDataError, UsageError
+from vrz_cli.speech.engines import available_engines, engine_function, register_engine
+
+__all__ = [
+    "PHONE_SETS", "DEFAULT_MAX_CHUNK_CHARACTERS", "Phone", "SynthesisChunk", "Utterance", "phones_from_arrays",
+    "wav_bytes_from_samples", "read_wav", "split_sentences", "register_engine", "available_engines",
+    "engine_function", "synthesize", "join_chunks", "contiguous_timeline",
+]
 
 logger = logging.getLogger(__name__)
 
@@ -43,15 +50,6 @@ PHONE_SETS = ("espeak", "radio", "mrpa", "sampa", "arpabet")
 # this length so that per-call overhead stays small for short sentences, and a
 # single run-on "sentence" longer than this is split at word boundaries.
 DEFAULT_MAX_CHUNK_CHARACTERS = 600
-
-# Engine name -> "module:function"; the function is ``(text, voice) -> SynthesisChunk``.
-_ENGINE_MODULES: dict[str, str] = {
-    "espeak": "vrz_cli.speech.espeak:synthesize_chunk",
-    "festival": "vrz_cli.speech.festival:synthesize_chunk",
-    "festival-batch": "vrz_cli.speech.festival:synthesize_chunk_batch",
-}
-
-ENGINES = MappingProxyType(_ENGINE_MODULES)
 
 # A sentence ends at . ! ? ; : or an ellipsis (and CJK full stops), closing quotes or
 # brackets included, before white space; or at a blank line.
@@ -245,31 +243,7 @@ def split_sentences(text: str, max_characters: int = DEFAULT_MAX_CHUNK_CHARACTER
     return chunks
 
 
-# --------------------------------------------------------------------------- registry
-
-
-def register_engine(name: str, target: str) -> None:
-    """Make ``synthesize(engine=name)`` call ``target`` ("package.module:function")."""
-    if not re.fullmatch(r"[a-z][a-z0-9_-]*", name):
-        raise UsageError(f"engine names are lower-case identifiers, got {name!r}")
-    if not re.fullmatch(r"[A-Za-z_][\w.]*:[A-Za-z_]\w*", target):
-        raise UsageError(f"engine target must look like 'package.module:function', got {target!r}")
-    _ENGINE_MODULES[name] = target
-
-
-def available_engines() -> tuple[str, ...]:
-    """Registered engine names (whether or not their software is installed)."""
-    return tuple(sorted(_ENGINE_MODULES))
-
-
-def engine_function(name: str):
-    """The chunk synthesiser of engine ``name``, its module imported on first use."""
-    try:
-        target = _ENGINE_MODULES[name]
-    except KeyError:
-        raise UsageError(f"unknown speech engine {name!r}; expected one of {', '.join(available_engines())}") from None
-    module_name, function_name = target.split(":")
-    return getattr(importlib.import_module(module_name), function_name)
+# --------------------------------------------------------------------------- synthesis
 
 
 def synthesize(
@@ -279,7 +253,8 @@ def synthesize(
     *,
     max_chunk_characters: int = DEFAULT_MAX_CHUNK_CHARACTERS,
 ) -> Utterance:
-    """Speak ``text`` with ``engine`` (``"espeak"``, ``"festival"``, ``"festival-batch"``).
+    """Speak ``text`` with ``engine``, a name in :func:`available_engines` (``"espeak"``, ``"festival"``,
+    ``"festival-batch"`` or one added with :func:`register_engine`).
 
     ``voice`` is an engine voice name (None: the engine's default, US English).
     Text is chunked per sentence (see :func:`split_sentences`); each chunk's

@@ -28,10 +28,12 @@ Rocketbox set (``AE_AA``, ``AO_a``, ``Ax_E``, ``TD_I``, ``UH_OO``, ``UW_U``,
 from __future__ import annotations
 
 import logging
+import math
 import re
 from dataclasses import dataclass
 from functools import lru_cache
 from types import MappingProxyType
+from typing import Mapping
 
 import numpy as np
 
@@ -330,6 +332,12 @@ def utterance_viseme_track(utterance, viseme_set: str = "15", *, strict: bool = 
     return viseme_track(symbols, starts, ends, utterance.phone_set, viseme_set, strict=strict)
 
 
+
+def utterance_phone_visemes(utterance) -> list[str]:
+    """The 15-set visemes of each phone of ``utterance``; a phone split over several joined by ``+``."""
+    return ["+".join(phone_class(phone.symbol, utterance.phone_set).visemes) for phone in utterance.phones]
+
+
 # --------------------------------------------------------------------------- targets
 
 # ARKit-style recipes: 15-set viseme -> ((canonical target, weight), ...).
@@ -554,3 +562,84 @@ def target_curves(viseme_weights: np.ndarray, mapping, target_names) -> np.ndarr
     """
     matrix = target_weight_matrix(mapping, target_names)
     return np.clip(np.asarray(viseme_weights, dtype=np.float64) @ matrix, 0.0, 1.0)
+
+
+
+# --------------------------------------------------------------------------- a face's viseme set
+
+
+@dataclass(frozen=True)
+class FaceTargets:
+    """How one mesh shows visemes: ``mapping[viseme]`` lists ``(blend shape, weight)``.
+
+    ``mesh_path`` is the mesh's scene path; ``blend_shapes`` its blend-shape
+    names in channel order; ``mapping`` has every 15-set viseme as a key;
+    ``missing`` the visemes other than ``sil`` with no target; ``authored`` is
+    True when the mapping came from an existing viseme set (VisemeSetAPI);
+    ``convention`` is the kind of targets (``viseme15``, ``arkit``, ``vrm``,
+    ``rocketbox``, ``vrz-face``, ``none`` or the set's vocabulary);
+    ``generated`` marks the parametric head; ``default_weights`` the resting
+    weight of each blend shape (empty when not recorded).
+    """
+
+    mesh_path: str
+    blend_shapes: tuple[str, ...]
+    mapping: Mapping[str, tuple[tuple[str, float], ...]]
+    missing: tuple[str, ...]
+    authored: bool
+    convention: str
+    generated: bool = False
+    default_weights: tuple[float, ...] = ()
+
+    @property
+    def has_visemes(self) -> bool:
+        return any(self.mapping.get(viseme) for viseme in VISEMES_15 if viseme != "sil")
+
+
+def missing_visemes(mapping) -> tuple[str, ...]:
+    """The visemes other than ``sil`` that ``mapping`` gives no target."""
+    return tuple(viseme for viseme in VISEMES_15 if viseme != "sil" and not mapping.get(viseme))
+
+
+def visemes_for_name(name: str) -> tuple[str, ...]:
+    """15-set visemes a viseme-set name stands for: a 15-set name (any case), VRM ``ee``, or a 9-set class."""
+    if name in VISEMES_15:
+        return (name,)
+    if name == "ee":
+        return ("E",)
+    if name in VISEMES_9:
+        return tuple(viseme for viseme in VISEMES_15 if VISEME_15_TO_9[viseme] == name)
+    lowered = {viseme.lower(): viseme for viseme in VISEMES_15}
+    if name.lower() in lowered:
+        return (lowered[name.lower()],)
+    return ()
+
+
+def viseme_set_mapping(names, targets, weights, blend_shapes, where=None) -> dict[str, tuple[tuple[str, float], ...]]:
+    """The mapping of a stored viseme set: parallel ``names``, ``targets`` (blend shapes) and ``weights``.
+
+    Names are read by :func:`visemes_for_name`; unknown names are skipped with
+    a warning. Targets must be among ``blend_shapes`` and weights finite and
+    non-negative, else :class:`BadDataError` naming ``where``. A target listed
+    twice for one viseme keeps its largest weight. Keys are every 15-set
+    viseme; entries are sorted by target name.
+    """
+    names, targets, weights = list(names), list(targets), list(weights)
+    if not len(names) == len(targets) == len(weights):
+        raise BadDataError(
+            f"VisemeSetAPI arrays differ in length: {len(names)!r} names, {len(targets)!r} targets,"
+            f" {len(weights)!r} weights", where=where)
+    known = set(blend_shapes)
+    collected: dict[str, dict[str, float]] = {viseme: {} for viseme in VISEMES_15}
+    for name, target, weight in zip(names, targets, weights):
+        if target not in known:
+            raise BadDataError(f"viseme:targets names {target!r}, which is not one of the mesh's skel:blendShapes",
+                               where=where)
+        if not (math.isfinite(weight) and weight >= 0.0):
+            raise BadDataError(f"viseme:targetWeights has {weight!r} for {name!r}", where=where)
+        visemes = visemes_for_name(name)
+        if not visemes:
+            logger.warning("%s: viseme name %r is not a known viseme; ignored", where, name)
+        for viseme in visemes:
+            collected[viseme][target] = max(collected[viseme].get(target, 0.0), weight)
+    return {viseme: tuple(sorted(entries.items())) for viseme, entries in collected.items()}

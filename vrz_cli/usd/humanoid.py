@@ -10,10 +10,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from pxr import Gf, Sdf, UsdGeom, Vt
 
-from vrz_cli.hanim import names as hanim
+from vrz_cli import hanim
+from vrz_cli.core.names import first_claims, unique_names, valid_identifier
 from vrz_cli.errors import BadDataError
 from vrz_cli.usd.schemas import HANIM_HUMANOID_API, HANIM_SITE
+from vrz_cli.usd.skel import SKELETON_PRIM, write_skeleton
 
 
 @dataclass(frozen=True)
@@ -54,52 +57,28 @@ def resolve_naming(source_names, *, convention: str | None = None, mapping_file=
         mapping = hanim.load_mapping_file(mapping_file)
         name = "custom"
     elif convention and convention != "auto":
-        if convention not in hanim.PRESETS:
-            raise BadDataError(f"unknown naming convention {convention!r}; presets are {sorted(hanim.PRESETS)}")
-        mapping = hanim.PRESETS[convention]
+        mapping = hanim.preset(convention)
         name = convention
     else:
         detected, _score = hanim.detect_convention(list(source_names))
         if detected is None:
-            return Naming("", _unique_names(hanim.canonical_joint_name(n) or "" for n in source_names))
+            return Naming("", first_claims(hanim.canonical_joint_name(n) or "" for n in source_names))
         mapping = hanim.PRESETS[detected]
         name = detected
     return Naming(name, tuple(hanim.map_joint_names(list(source_names), mapping)))
 
 
-def _unique_names(names) -> tuple[str, ...]:
-    """Keep the first claim of each H-Anim name; later duplicates become unmapped."""
-    seen: set[str] = set()
-    result = []
-    for name in names:
-        result.append(name if name and name not in seen else "")
-        seen.add(name)
-    return tuple(result)
-
-
 def site_names_for_tips(joint_names, hanim_joints, tip_parents) -> list[str]:
     """H-Anim ``_tip`` site names for end sites, unique and valid identifiers."""
-    from pxr import Tf
-
-    names: list[str] = []
-    seen: set[str] = set()
+    bases = []
     for parent in tip_parents:
         hanim_name = hanim_joints[parent]
-        base = hanim.end_effector_site(hanim_name) if hanim_name else f"{joint_names[parent]}_tip"
-        candidate = Tf.MakeValidIdentifier(base)
-        suffix = 2
-        while candidate in seen:
-            candidate = f"{Tf.MakeValidIdentifier(base)}_{suffix}"
-            suffix += 1
-        seen.add(candidate)
-        names.append(candidate)
-    return names
+        bases.append(valid_identifier(hanim.end_effector_site(hanim_name) if hanim_name else f"{joint_names[parent]}_tip"))
+    return unique_names(bases)
 
 
 def apply_humanoid_api(skel_prim, naming: Naming, source_names) -> None:
     """Apply HAnimHumanoidAPI to a Skeleton prim and author its names."""
-    from pxr import Vt
-
     if not skel_prim.ApplyAPI(HANIM_HUMANOID_API):
         raise BadDataError("could not apply HAnimHumanoidAPI", where=str(skel_prim.GetPath()))
     skel_prim.GetAttribute("hanim:version").Set(hanim.HANIM_VERSION)
@@ -112,8 +91,6 @@ def apply_humanoid_api(skel_prim, naming: Naming, source_names) -> None:
 
 def write_sites(stage, root_path, skel_path, joint_names, hanim_segments, sites) -> None:
     """Define HAnimSite prims under ``<root>/Sites``."""
-    from pxr import Gf, Sdf, UsdGeom
-
     scope = UsdGeom.Scope.Define(stage, root_path.AppendChild("Sites"))
     for site in sites:
         prim = stage.DefinePrim(scope.GetPath().AppendChild(site.name), HANIM_SITE)
@@ -123,3 +100,20 @@ def write_sites(stage, root_path, skel_path, joint_names, hanim_segments, sites)
         offset = Gf.Vec3f(*(float(v) for v in site.offset))
         prim.GetAttribute("hanim:offset").Set(offset)
         prim.GetRelationship("hanim:skeleton").SetTargets([Sdf.Path(skel_path)])
+
+
+def write_humanoid_skeleton(stage, root_path, skeleton, naming: Naming, sites, *, loa: int | None = None):
+    """Define ``<root>/Skel`` from ``skeleton`` with its H-Anim names and sites; returns the UsdSkel.Skeleton.
+
+    ``naming`` gives the HAnimHumanoidAPI names, ``sites`` (:class:`Site`)
+    become HAnimSite prims under ``<root>/Sites``. ``loa`` overrides the level
+    of articulation the names imply (the LOA-4 foot renames make an LOA-4
+    skeleton miss LOA-3 names, so a reference skeleton states its own).
+    """
+    skel_path = root_path.AppendChild(SKELETON_PRIM)
+    skel = write_skeleton(stage, skel_path, skeleton)
+    apply_humanoid_api(skel.GetPrim(), naming, skeleton.source_names)
+    if loa is not None:
+        skel.GetPrim().GetAttribute("hanim:loa").Set(int(loa))
+    write_sites(stage, root_path, skel_path, skeleton.joint_names, naming.segments(), sites)
+    return skel

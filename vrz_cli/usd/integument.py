@@ -28,14 +28,16 @@ normalised and sorted by weight (UsdSkel's own utilities do the work).
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from vrz_cli.errors import BadDataError
+from vrz_cli.core.mesh import BlendShapes, MaterialData, SkinnedMesh, TextureData
 from vrz_cli.core.precision import snap
+from vrz_cli.errors import BadDataError
 
 LOD_VARIANT_SET = "lod"
 MATERIAL_SUBSET_FAMILY = "materialBind"
@@ -43,114 +45,22 @@ ALPHA_MODES = ("OPAQUE", "MASK", "BLEND")
 WRAP_MODES = ("repeat", "mirror", "clamp")
 
 
-@dataclass(frozen=True)
-class TextureData:
-    """One texture reference of a material.
+def write_skinned_mesh(stage, mesh_path, skel_path, mesh: SkinnedMesh, *, material_paths: Sequence = (), custom_data=None):
+    """Define ``mesh`` as a triangle Mesh bound to the Skeleton at ``skel_path``.
 
-    ``file`` is the asset path as authored in USD (``./textures/body.png``,
-    relative to the integument layer); ``resolved_path`` is the file on disk
-    when read back. ``texcoord`` is the UV set (0 → ``primvars:st``, 1 →
-    ``st1`` …). ``wrap_s``/``wrap_t`` are UsdUVTexture wrap tokens.
-    ``offset``, ``rotation`` (radians) and ``scale`` are a
-    ``KHR_texture_transform`` in glTF's UV convention (origin top left), or
-    None when the texture has no transform.
+    Writes the UV sets, the blend shapes (BlendShape children) and the
+    material bindings: ``material_paths`` are the Material prims of
+    ``mesh.materials`` (same order). One slot binds on the mesh; several bind
+    on ``materialBind`` GeomSubsets of the faces (``mesh.face_materials``).
+    ``custom_data`` is added to ``mesh.custom_data`` on the prim. Returns the
+    UsdGeom.Mesh.
     """
+    from pxr import Gf, Sdf, UsdGeom, UsdShade, UsdSkel, Vt
 
-    file: str
-    texcoord: int = 0
-    wrap_s: str = "repeat"
-    wrap_t: str = "repeat"
-    offset: tuple[float, float] | None = None
-    rotation: float = 0.0
-    scale: tuple[float, float] | None = None
-    resolved_path: Path | None = None
-
-    @property
-    def has_transform(self) -> bool:
-        return self.offset is not None or self.scale is not None or self.rotation != 0.0
-
-
-@dataclass(frozen=True)
-class MaterialData:
-    """A glTF metallic-roughness material as plain data (colours linear, factors in [0, 1])."""
-
-    name: str
-    base_color_factor: tuple[float, float, float, float] = (1.0, 1.0, 1.0, 1.0)
-    base_color_texture: TextureData | None = None
-    metallic_factor: float = 1.0
-    roughness_factor: float = 1.0
-    metallic_roughness_texture: TextureData | None = None
-    normal_texture: TextureData | None = None
-    normal_scale: float = 1.0
-    occlusion_texture: TextureData | None = None
-    occlusion_strength: float = 1.0
-    emissive_factor: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    emissive_texture: TextureData | None = None
-    alpha_mode: str = "OPAQUE"
-    alpha_cutoff: float = 0.5
-    double_sided: bool = False
-    unlit: bool = False
-
-    def textures(self) -> dict[str, TextureData]:
-        """The texture slots in use, by glTF name (``baseColorTexture`` …)."""
-        slots = {
-            "baseColorTexture": self.base_color_texture,
-            "metallicRoughnessTexture": self.metallic_roughness_texture,
-            "normalTexture": self.normal_texture,
-            "occlusionTexture": self.occlusion_texture,
-            "emissiveTexture": self.emissive_texture,
-        }
-        return {name: texture for name, texture in slots.items() if texture is not None}
-
-
-@dataclass(frozen=True)
-class SkinnedMesh:
-    """Mesh data read back from USD (or built for export).
-
-    ``triangles`` (T, 3); ``joint_indices``/``joint_weights`` (V, K) index the
-    mesh's joint order, mapped to the skeleton's joints when read back.
-    ``uvs`` (V, 2) vertex UVs (USD ``st``, origin bottom left) or None.
-    ``points`` skel space, stage units.
-
-    Optional parts (empty for the generated mannequin):
-    ``blend_shape_names`` (S,) tokens with dense ``blend_shape_offsets`` and
-    ``blend_shape_normal_offsets`` (S, V, 3) in skel space,
-    ``blend_shape_source_names`` (the names in the source file) and
-    ``default_blend_shape_weights`` (S,); ``materials`` one
-    :class:`MaterialData` per slot with ``face_materials`` (T,) the slot of
-    each triangle; ``extra_uvs`` more UV sets (``st1`` …);
-    ``double_sided``; ``thumbnail`` the base colour thumbnail's asset path.
-    """
-
-    name: str
-    points: np.ndarray
-    normals: np.ndarray | None
-    triangles: np.ndarray
-    joint_indices: np.ndarray
-    joint_weights: np.ndarray
-    uvs: np.ndarray | None
-    display_color: tuple[float, float, float] | None = None
-    blend_shape_names: tuple[str, ...] = ()
-    blend_shape_offsets: np.ndarray | None = None
-    blend_shape_normal_offsets: np.ndarray | None = None
-    blend_shape_source_names: tuple[str, ...] = ()
-    default_blend_shape_weights: np.ndarray | None = None
-    materials: tuple[MaterialData, ...] = ()
-    face_materials: np.ndarray | None = None
-    extra_uvs: tuple[np.ndarray, ...] = ()
-    double_sided: bool = False
-    thumbnail: str | None = None
-    custom_data: Mapping[str, object] = field(default_factory=dict)
-
-    @property
-    def blend_shape_count(self) -> int:
-        return len(self.blend_shape_names)
-
-
-def write_skinned_mesh(stage, mesh_path, skel_path, mesh, *, custom_data=None, display_color=(0.72, 0.72, 0.76)):
-    """Define a skinned triangle mesh bound to the Skeleton at ``skel_path``."""
-    from pxr import Gf, Sdf, UsdGeom, UsdSkel, Vt
-
+    data = dict(mesh.custom_data)
+    data.update(custom_data or {})
+    if mesh.thumbnail:
+        data["vrz:thumbnail"] = mesh.thumbnail
     usd_mesh = UsdGeom.Mesh.Define(stage, mesh_path)
     points = snap(mesh.points)
     triangles = np.ascontiguousarray(mesh.triangles, dtype=np.int32)
@@ -165,11 +75,11 @@ def write_skinned_mesh(stage, mesh_path, skel_path, mesh, *, custom_data=None, d
         usd_mesh.CreateNormalsAttr(Vt.Vec3fArray.FromNumpy(snap(mesh.normals)))
         usd_mesh.SetNormalsInterpolation(UsdGeom.Tokens.vertex)
     primvars = UsdGeom.PrimvarsAPI(usd_mesh)
-    if getattr(mesh, "uvs", None) is not None:
+    if mesh.uvs is not None:
         st = primvars.CreatePrimvar("st", Sdf.ValueTypeNames.TexCoord2fArray, UsdGeom.Tokens.vertex)
         st.Set(Vt.Vec2fArray.FromNumpy(np.ascontiguousarray(mesh.uvs, dtype=np.float32)))
-    if display_color is not None:
-        usd_mesh.CreateDisplayColorAttr(Vt.Vec3fArray([Gf.Vec3f(*display_color)]))
+    if mesh.display_color is not None:
+        usd_mesh.CreateDisplayColorAttr(Vt.Vec3fArray([Gf.Vec3f(*mesh.display_color)]))
     binding = UsdSkel.BindingAPI.Apply(usd_mesh.GetPrim())
     influences = mesh.joint_indices.shape[1]
     weights = np.ascontiguousarray(mesh.joint_weights, dtype=np.float32).reshape(-1)
@@ -182,9 +92,33 @@ def write_skinned_mesh(stage, mesh_path, skel_path, mesh, *, custom_data=None, d
     binding.CreateJointWeightsPrimvar(False, influences).Set(weights_array)
     binding.CreateGeomBindTransformAttr(Gf.Matrix4d(1.0))
     binding.CreateSkeletonRel().SetTargets([Sdf.Path(skel_path)])
-    if custom_data:
-        for key, value in custom_data.items():
-            usd_mesh.GetPrim().SetCustomDataByKey(key, value)
+    prim = usd_mesh.GetPrim()
+    for key, value in data.items():
+        prim.SetCustomDataByKey(key, value)
+    if mesh.double_sided:
+        usd_mesh.CreateDoubleSidedAttr(True)
+    for set_index, uvs in enumerate(mesh.extra_uvs, start=1):
+        primvar = primvars.CreatePrimvar(_uv_name(set_index), Sdf.ValueTypeNames.TexCoord2fArray, UsdGeom.Tokens.vertex)
+        primvar.Set(Vt.Vec2fArray.FromNumpy(np.ascontiguousarray(uvs, dtype=np.float32)))
+    if mesh.blend_shape_count:
+        _write_blend_shapes(stage, prim, mesh.blend_shapes, len(mesh.points))
+    if mesh.materials:
+        if len(material_paths) != len(mesh.materials):
+            raise BadDataError(f"{len(mesh.materials)} material slots but {len(material_paths)} material paths", where=str(mesh_path))
+        slots = np.zeros(len(mesh.triangles), dtype=np.int64) if mesh.face_materials is None else np.asarray(mesh.face_materials, dtype=np.int64)
+        used = sorted(set(slots.tolist()))
+        binding_api = UsdShade.MaterialBindingAPI.Apply(prim)
+        if len(used) <= 1:
+            material = UsdShade.Material(stage.GetPrimAtPath(material_paths[used[0] if used else 0]))
+            binding_api.Bind(material)
+        else:
+            for slot in used:
+                faces = np.flatnonzero(slots == slot).astype(np.int32)
+                subset = UsdGeom.Subset.CreateGeomSubset(
+                    usd_mesh, f"material{slot}", UsdGeom.Tokens.face, Vt.IntArray.FromNumpy(faces), MATERIAL_SUBSET_FAMILY,
+                    UsdGeom.Tokens.partition,
+                )
+                UsdShade.MaterialBindingAPI.Apply(subset.GetPrim()).Bind(UsdShade.Material(stage.GetPrimAtPath(material_paths[slot])))
     return usd_mesh
 
 
@@ -211,7 +145,7 @@ def read_skinned_mesh(mesh_prim, skeleton_joint_tokens: list[str]) -> SkinnedMes
     remapped to ``skeleton_joint_tokens`` when the mesh binding has its own
     ``skel:joints``. Blend shapes (dense offsets), UV sets, bound materials
     (per ``materialBind`` subset) and the ``vrz:`` metadata written by
-    :func:`write_character_mesh` are read too.
+    :func:`write_skinned_mesh` are read too.
     """
     from pxr import UsdGeom, UsdSkel
 
@@ -273,14 +207,11 @@ def read_skinned_mesh(mesh_prim, skeleton_joint_tokens: list[str]) -> SkinnedMes
             defaults = None
     materials, face_materials = _read_bound_materials(mesh_prim, triangle_faces, len(counts))
     double_sided = bool(mesh.GetDoubleSidedAttr().Get())
+    blend_shapes = BlendShapes(tuple(names), offsets, normal_offsets, tuple(source_names), defaults) if names else None
     return SkinnedMesh(
         mesh_prim.GetName(), points, normals, triangles, joint_indices, joint_weights,
         uv_sets[0] if uv_sets else None, color,
-        blend_shape_names=tuple(names),
-        blend_shape_offsets=offsets,
-        blend_shape_normal_offsets=normal_offsets,
-        blend_shape_source_names=tuple(source_names),
-        default_blend_shape_weights=defaults,
+        blend_shapes=blend_shapes,
         materials=materials,
         face_materials=face_materials,
         extra_uvs=tuple(uv_sets[1:]),
@@ -613,62 +544,24 @@ def read_material(usd_material) -> MaterialData:
 # Character meshes: geometry, blend shapes, materials, LOD variants
 
 
-def write_character_mesh(stage, mesh_path, skel_path, mesh: SkinnedMesh, *, material_paths: Sequence = (), custom_data=None):
-    """Define one skinned mesh with its UV sets, blend shapes and material bindings.
+def _write_blend_shapes(stage, mesh_prim, shapes: BlendShapes, vertex_count: int) -> None:
+    """BlendShape children of ``mesh_prim`` and its ``skel:blendShapes`` binding.
 
-    ``material_paths`` are the Material prims of ``mesh.materials`` (same
-    order). One slot binds on the mesh; several bind on ``materialBind``
-    GeomSubsets of the faces (``mesh.face_materials``). Returns the UsdGeom.Mesh.
+    A shape stores ``pointIndices`` once it leaves some points where they
+    are. ``vrz:sourceBlendShapeNames`` is written when the shapes have source
+    names, ``vrz:defaultBlendShapeWeights`` when they have default weights.
     """
-    from pxr import Sdf, UsdGeom, UsdShade, Vt
-
-    data = dict(mesh.custom_data)
-    data.update(custom_data or {})
-    if mesh.thumbnail:
-        data["vrz:thumbnail"] = mesh.thumbnail
-    usd_mesh = write_skinned_mesh(stage, mesh_path, skel_path, mesh, custom_data=data, display_color=mesh.display_color)
-    prim = usd_mesh.GetPrim()
-    if mesh.double_sided:
-        usd_mesh.CreateDoubleSidedAttr(True)
-    primvars = UsdGeom.PrimvarsAPI(usd_mesh)
-    for set_index, uvs in enumerate(mesh.extra_uvs, start=1):
-        primvar = primvars.CreatePrimvar(_uv_name(set_index), Sdf.ValueTypeNames.TexCoord2fArray, UsdGeom.Tokens.vertex)
-        primvar.Set(Vt.Vec2fArray.FromNumpy(np.ascontiguousarray(uvs, dtype=np.float32)))
-    if mesh.blend_shape_count:
-        _write_blend_shapes(stage, prim, mesh)
-    if mesh.materials:
-        if len(material_paths) != len(mesh.materials):
-            raise BadDataError(f"{len(mesh.materials)} material slots but {len(material_paths)} material paths", where=str(mesh_path))
-        slots = np.zeros(len(mesh.triangles), dtype=np.int64) if mesh.face_materials is None else np.asarray(mesh.face_materials, dtype=np.int64)
-        used = sorted(set(slots.tolist()))
-        binding_api = UsdShade.MaterialBindingAPI.Apply(prim)
-        if len(used) <= 1:
-            material = UsdShade.Material(stage.GetPrimAtPath(material_paths[used[0] if used else 0]))
-            binding_api.Bind(material)
-        else:
-            for slot in used:
-                faces = np.flatnonzero(slots == slot).astype(np.int32)
-                subset = UsdGeom.Subset.CreateGeomSubset(
-                    usd_mesh, f"material{slot}", UsdGeom.Tokens.face, Vt.IntArray.FromNumpy(faces), MATERIAL_SUBSET_FAMILY,
-                    UsdGeom.Tokens.partition,
-                )
-                UsdShade.MaterialBindingAPI.Apply(subset.GetPrim()).Bind(UsdShade.Material(stage.GetPrimAtPath(material_paths[slot])))
-    return usd_mesh
-
-
-def _write_blend_shapes(stage, mesh_prim, mesh: SkinnedMesh) -> None:
     from pxr import Sdf, UsdSkel, Vt
 
-    offsets = snap(mesh.blend_shape_offsets, dtype=np.float64)
-    vertex_count = len(mesh.points)
-    if offsets.shape != (mesh.blend_shape_count, vertex_count, 3):
-        raise BadDataError(f"blend-shape offsets have shape {offsets.shape!r}, expected ({mesh.blend_shape_count}, {vertex_count}, 3)",
+    offsets = snap(shapes.offsets, dtype=np.float64)
+    if offsets.shape != (shapes.count, vertex_count, 3):
+        raise BadDataError(f"blend-shape offsets have shape {offsets.shape!r}, expected ({shapes.count}, {vertex_count}, 3)",
                            where=str(mesh_prim.GetPath()))
     normal_offsets = None
-    if mesh.blend_shape_normal_offsets is not None:
-        normal_offsets = snap(mesh.blend_shape_normal_offsets, dtype=np.float64)
+    if shapes.normal_offsets is not None:
+        normal_offsets = snap(shapes.normal_offsets, dtype=np.float64)
     paths = []
-    for shape_index, token in enumerate(mesh.blend_shape_names):
+    for shape_index, token in enumerate(shapes.names):
         shape = UsdSkel.BlendShape.Define(stage, mesh_prim.GetPath().AppendChild(token))
         moving = np.any(offsets[shape_index] != 0.0, axis=1)
         if normal_offsets is not None:
@@ -683,15 +576,15 @@ def _write_blend_shapes(stage, mesh_prim, mesh: SkinnedMesh) -> None:
             shape.CreatePointIndicesAttr(Vt.IntArray.FromNumpy(point_indices.astype(np.int32)))
         paths.append(shape.GetPath())
     binding = UsdSkel.BindingAPI(mesh_prim)
-    binding.CreateBlendShapesAttr(Vt.TokenArray(list(mesh.blend_shape_names)))
+    binding.CreateBlendShapesAttr(Vt.TokenArray(list(shapes.names)))
     binding.CreateBlendShapeTargetsRel().SetTargets(paths)
-    source_names = list(mesh.blend_shape_source_names) or list(mesh.blend_shape_names)
-    mesh_prim.CreateAttribute("vrz:sourceBlendShapeNames", Sdf.ValueTypeNames.StringArray, custom=True,
-                              variability=Sdf.VariabilityUniform).Set(Vt.StringArray(source_names))
-    if mesh.default_blend_shape_weights is not None:
+    if shapes.source_names:
+        mesh_prim.CreateAttribute("vrz:sourceBlendShapeNames", Sdf.ValueTypeNames.StringArray, custom=True,
+                                  variability=Sdf.VariabilityUniform).Set(Vt.StringArray(list(shapes.source_names)))
+    if shapes.default_weights is not None:
         mesh_prim.CreateAttribute("vrz:defaultBlendShapeWeights", Sdf.ValueTypeNames.FloatArray, custom=True,
                                   variability=Sdf.VariabilityUniform).Set(
-            Vt.FloatArray.FromNumpy(np.ascontiguousarray(mesh.default_blend_shape_weights, dtype=np.float32)))
+            Vt.FloatArray.FromNumpy(np.ascontiguousarray(shapes.default_weights, dtype=np.float32)))
 
 
 @dataclass(frozen=True)
@@ -726,8 +619,8 @@ def write_geometry(stage, scope_path, skel_path, levels: Sequence[GeometryLevel]
         written = []
         for mesh in level.meshes:
             paths = [material_paths[material.name] for material in mesh.materials]
-            usd_mesh = write_character_mesh(stage, scope.GetPath().AppendChild(mesh.name), skel_path, mesh,
-                                            material_paths=paths, custom_data=extra.get(mesh.name))
+            usd_mesh = write_skinned_mesh(stage, scope.GetPath().AppendChild(mesh.name), skel_path, mesh,
+                                          material_paths=paths, custom_data=extra.get(mesh.name))
             if on_mesh is not None:
                 on_mesh(usd_mesh.GetPrim(), mesh)
             written.append(usd_mesh.GetPath())
@@ -747,3 +640,52 @@ def write_geometry(stage, scope_path, skel_path, levels: Sequence[GeometryLevel]
             scope.GetPrim().SetCustomDataByKey(f"vrz:lod:{level.name}", dict(level.custom_data))
     variant_set.SetVariantSelection(levels[0].name)
     return first_paths
+
+
+# ---------------------------------------------------------------------------
+# Reading the meshes and LOD variants back
+
+
+def bound_meshes(stage, skel_prim, joint_tokens: list[str]) -> list[SkinnedMesh]:
+    """Every skinned UsdGeom Mesh on ``stage`` bound to ``skel_prim``, read with :func:`read_skinned_mesh` (stage order)."""
+    from pxr import UsdGeom, UsdSkel
+
+    meshes = []
+    for prim in stage.Traverse():
+        if not prim.IsA(UsdGeom.Mesh) or not prim.HasAPI(UsdSkel.BindingAPI):
+            continue
+        targets = UsdSkel.BindingAPI(prim).GetSkeletonRel().GetTargets()
+        if targets and targets[0] == skel_prim.GetPath():
+            meshes.append(read_skinned_mesh(prim, joint_tokens))
+    return meshes
+
+
+def lod_variant_prims(stage) -> list:
+    """The prims that carry a :data:`LOD_VARIANT_SET`, stage order."""
+    return [prim for prim in stage.Traverse() if prim.GetVariantSets().HasVariantSet(LOD_VARIANT_SET)]
+
+
+def lod_variants(prim) -> tuple[str, list[str]]:
+    """The selected LOD variant of ``prim`` and all its variant names."""
+    variant_set = prim.GetVariantSet(LOD_VARIANT_SET)
+    return variant_set.GetVariantSelection(), list(variant_set.GetVariantNames())
+
+
+@contextmanager
+def lod_variant_selected(stage, prim, variant: str) -> Iterator[None]:
+    """Select LOD ``variant`` of ``prim`` for the duration of the block.
+
+    The selection is authored on the session layer, so no asset file
+    changes; the previous selection comes back afterwards.
+    """
+    from pxr import Usd
+
+    variant_set = prim.GetVariantSet(LOD_VARIANT_SET)
+    selected = variant_set.GetVariantSelection()
+    with Usd.EditContext(stage, stage.GetSessionLayer()):
+        variant_set.SetVariantSelection(variant)
+    try:
+        yield
+    finally:
+        with Usd.EditContext(stage, stage.GetSessionLayer()):
+            variant_set.SetVariantSelection(selected)

@@ -14,10 +14,9 @@ Registration must happen before pxr builds its schema registry (the first
 from __future__ import annotations
 
 import importlib.util
-import logging
 from pathlib import Path
 
-logger = logging.getLogger(__name__)
+from pxr import Plug, Usd
 
 HANIM_HUMANOID_API = "HAnimHumanoidAPI"
 VISEME_SET_API = "VisemeSetAPI"
@@ -51,8 +50,6 @@ def register_schemas() -> Path:
     global _registered_dir
     if _registered_dir is not None:
         return _registered_dir
-    from pxr import Plug
-
     folder = schema_plugin_dir()
     Plug.Registry().RegisterPlugins(str(folder))
     _registered_dir = folder
@@ -61,8 +58,6 @@ def register_schemas() -> Path:
 
 def missing_schema_types() -> list[str]:
     """Schema names the USD schema registry does not know (empty when all registered)."""
-    from pxr import Usd
-
     registry = Usd.SchemaRegistry()
     missing = [name for name in API_SCHEMAS if registry.FindAppliedAPIPrimDefinition(name) is None]
     missing += [name for name in TYPED_SCHEMAS if registry.FindConcretePrimDefinition(name) is None]

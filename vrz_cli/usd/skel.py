@@ -13,9 +13,10 @@ This is the USD edge of the pure core. Conventions at this boundary:
 from __future__ import annotations
 
 import numpy as np
+from pxr import Sdf, UsdSkel, Vt
 
 from vrz_cli.core import quat
-from vrz_cli.errors import BadDataError
+from vrz_cli.errors import BadDataError, UsageError
 from vrz_cli.core.skeleton import Skeleton, forward_kinematics, trs_matrices
 
 SKELETON_PRIM = "Skeleton"
@@ -23,20 +24,55 @@ SITES_SCOPE = "Sites"
 MOTION_SCOPE = "Motion"
 
 
-def _matrix_array(column_matrices: np.ndarray):
-    from pxr import Vt
+def usd_matrices(matrices: np.ndarray):
+    """A ``Vt.Matrix4dArray`` (row vectors) from (…, 4, 4) column-vector matrices: the transpose into USD."""
+    return Vt.Matrix4dArray.FromNumpy(np.ascontiguousarray(np.swapaxes(matrices, -1, -2)))
 
-    return Vt.Matrix4dArray.FromNumpy(np.ascontiguousarray(np.swapaxes(column_matrices, -1, -2)))
 
-
-def _column_matrices(matrix_array) -> np.ndarray:
+def column_matrices(matrix_array) -> np.ndarray:
+    """(N, 4, 4) float64 column-vector matrices from a USD matrix array (row vectors): the transpose out of USD."""
     return np.swapaxes(np.array(matrix_array, dtype=np.float64).reshape(-1, 4, 4), -1, -2)
 
 
-def decompose_matrices(column_matrices: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def bind_transforms(skel_prim, joint_count: int) -> np.ndarray | None:
+    """The Skeleton's ``bindTransforms`` as (J, 4, 4) skel-space column-vector matrices; None unless authored for every joint."""
+    bind = UsdSkel.Skeleton(skel_prim).GetBindTransformsAttr().Get()
+    if bind is None or len(bind) != joint_count:
+        return None
+    return column_matrices(bind)
+
+
+def rest_scales(skel_prim, joint_count: int) -> np.ndarray:
+    """(J, 3) joint-local rest scales from ``restTransforms`` (ones when not authored for every joint)."""
+    rest = UsdSkel.Skeleton(skel_prim).GetRestTransformsAttr().Get()
+    if rest is None or len(rest) != joint_count:
+        return np.ones((joint_count, 3))
+    _, _, scales = decompose_matrices(column_matrices(rest))
+    return scales
+
+
+def end_sites(stage, skel_prim, skeleton: Skeleton) -> list[tuple[int, np.ndarray]]:
+    """``(joint index, offset)`` of the end-effector HAnimSites of ``skel_prim``; offsets (3,) in the joint's frame, stage units."""
+    from vrz_cli.usd.schemas import HANIM_SITE
+
+    lookup = {name: index for index, name in enumerate(skeleton.joint_names)}
+    sites = []
+    for prim in stage.Traverse():
+        if prim.GetTypeName() != HANIM_SITE or prim.GetAttribute("hanim:siteKind").Get() != "endEffector":
+            continue
+        targets = prim.GetRelationship("hanim:skeleton").GetTargets()
+        if not targets or targets[0] != skel_prim.GetPath():
+            continue
+        joint = prim.GetAttribute("hanim:joint").Get()
+        if joint in lookup:
+            sites.append((lookup[joint], np.array(prim.GetAttribute("hanim:offset").Get(), dtype=np.float64)))
+    return sites
+
+
+def decompose_matrices(matrices: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Split (…, 4, 4) column-vector TRS matrices into translations, rotations (x y z w) and scales."""
-    translations = column_matrices[..., :3, 3]
-    basis = column_matrices[..., :3, :3]
+    translations = matrices[..., :3, 3]
+    basis = matrices[..., :3, :3]
     scales = np.linalg.norm(basis, axis=-2)
     determinant = np.linalg.det(basis)
     # A mirrored basis is folded into a negative X scale so the rotation stays proper.
@@ -51,8 +87,6 @@ def write_skeleton(stage, path, skeleton: Skeleton):
     Bind transforms are the rest pose in skel space (the pose the mannequin
     and any skin were modelled in).
     """
-    from pxr import UsdSkel, Vt
-
     skel = UsdSkel.Skeleton.Define(stage, path)
     skel.CreateJointsAttr(Vt.TokenArray(skeleton.joint_paths()))
     skel.CreateJointNamesAttr(Vt.TokenArray(list(skeleton.joint_names)))
@@ -61,16 +95,14 @@ def write_skeleton(stage, path, skeleton: Skeleton):
         skeleton.parents, skeleton.rest_rotations[None], skeleton.rest_translations[None]
     )
     world = trs_matrices(world_positions[0], world_rotations[0])
-    skel.CreateRestTransformsAttr(_matrix_array(local))
-    skel.CreateBindTransformsAttr(_matrix_array(world))
+    skel.CreateRestTransformsAttr(usd_matrices(local))
+    skel.CreateBindTransformsAttr(usd_matrices(world))
     UsdSkel.BindingAPI.Apply(skel.GetPrim())
     return skel
 
 
 def read_skeleton(skel_prim) -> Skeleton:
     """A :class:`Skeleton` from a UsdSkel Skeleton prim (rest pose from restTransforms)."""
-    from pxr import UsdSkel
-
     skel = UsdSkel.Skeleton(skel_prim)
     if not skel:
         raise BadDataError("not a UsdSkel Skeleton", where=str(skel_prim.GetPath()))
@@ -85,12 +117,12 @@ def read_skeleton(skel_prim) -> Skeleton:
         bind = skel.GetBindTransformsAttr().Get()
         if bind is None or len(bind) != len(joint_tokens):
             raise BadDataError("skeleton has neither restTransforms nor bindTransforms per joint", where=str(skel_prim.GetPath()))
-        world = _column_matrices(bind)
+        world = column_matrices(bind)
         local = world.copy()
         has_parent = parents >= 0
         local[has_parent] = np.linalg.inv(world[parents[has_parent]]) @ world[has_parent]
     else:
-        local = _column_matrices(rest)
+        local = column_matrices(rest)
     translations, rotations, _ = decompose_matrices(local)
     names = tuple(token.rsplit("/", 1)[-1] for token in joint_tokens)
     source_names = names
@@ -117,8 +149,6 @@ def write_animation(
     are joint-local, in stage units. Scales default to 1 and are authored as a
     default value, not per frame, when constant.
     """
-    from pxr import Sdf, UsdSkel, Vt
-
     animation = UsdSkel.Animation.Define(stage, path)
     animation.CreateJointsAttr(Vt.TokenArray(joint_paths))
     translations_attr = animation.CreateTranslationsAttr()
@@ -168,8 +198,6 @@ def read_animation(animation_prim, *, include_blend_shapes: bool = False) -> dic
     values between or beyond their own samples are USD's interpolated or held
     values).
     """
-    from pxr import UsdSkel
-
     animation = UsdSkel.Animation(animation_prim)
     if not animation:
         raise BadDataError("not a SkelAnimation", where=str(animation_prim.GetPath()))
@@ -188,12 +216,80 @@ def read_animation(animation_prim, *, include_blend_shapes: bool = False) -> dic
 
 
 def find_skeletons(stage) -> list:
-    from pxr import UsdSkel
-
+    """Every UsdSkel Skeleton prim of ``stage``, in traversal order."""
     return [prim for prim in stage.Traverse() if prim.IsA(UsdSkel.Skeleton)]
 
 
 def find_animations(stage) -> list:
-    from pxr import UsdSkel
-
+    """Every SkelAnimation prim of ``stage``, in traversal order."""
     return [prim for prim in stage.Traverse() if prim.IsA(UsdSkel.Animation)]
+
+
+def find_skeleton_prim(asset, *, missing: str = "asset has no Skeleton"):
+    """The first Skeleton prim of an :class:`~vrz_cli.usd.stage.Asset`; BadDataError ``missing`` when it has none."""
+    skeletons = find_skeletons(asset.stage)
+    if not skeletons:
+        raise BadDataError(missing, where=asset.root_path)
+    return skeletons[0]
+
+
+def find_clip(asset, skel_prim, clip: str | None):
+    """The SkelAnimation prim named ``clip``, else the one bound to ``skel_prim``, else the first."""
+    animations = find_animations(asset.stage)
+    if clip is not None:
+        for prim in animations:
+            if prim.GetName() == clip:
+                return prim
+        names = ", ".join(prim.GetName() for prim in animations) or "none"
+        raise UsageError(f"no clip named {clip!r} (clips: {names})", where=asset.root_path, parameters=("clip",))
+    source = UsdSkel.BindingAPI(skel_prim).GetAnimationSourceRel()
+    targets = source.GetTargets() if source else []
+    if targets and asset.stage.GetPrimAtPath(targets[0]):
+        return asset.stage.GetPrimAtPath(targets[0])
+    if not animations:
+        raise BadDataError("asset has no clips", where=asset.root_path)
+    return animations[0]
+
+
+def bind_animation(stage, skel_path, clip_path) -> None:
+    """Make the SkelAnimation at ``clip_path`` the animation source of the Skeleton at ``skel_path`` (an over)."""
+    skel_prim = stage.OverridePrim(skel_path)
+    UsdSkel.BindingAPI.Apply(skel_prim)
+    UsdSkel.BindingAPI(skel_prim).CreateAnimationSourceRel().SetTargets([Sdf.Path(str(clip_path))])
+
+
+def animation_in_skeleton_order(animation: dict, joint_paths: list[str], skeleton: Skeleton) -> tuple[np.ndarray, np.ndarray]:
+    """(F, J, 3) translations and (F, J, 4, x y z w) rotations of :func:`read_animation`'s dict, ordered like ``skeleton``.
+
+    ``joint_paths`` are the skeleton's joint tokens. Skeleton joints the
+    animation does not drive keep their rest transform.
+    """
+    frame_count = len(animation["times"])
+    translations = np.broadcast_to(skeleton.rest_translations, (frame_count, skeleton.joint_count, 3)).copy()
+    rotations = np.broadcast_to(skeleton.rest_rotations, (frame_count, skeleton.joint_count, 4)).copy()
+    lookup = {path: index for index, path in enumerate(joint_paths)}
+    source_columns, target_columns = [], []
+    for column, token in enumerate(animation["joints"]):
+        if token in lookup:
+            source_columns.append(column)
+            target_columns.append(lookup[token])
+    translations[:, target_columns] = animation["translations"][:, source_columns]
+    rotations[:, target_columns] = animation["rotations"][:, source_columns]
+    return translations, quat.make_continuous(rotations)
+
+
+def blend_shape_weights(animation_prim, time_codes) -> tuple[list[str], np.ndarray | None]:
+    """A SkelAnimation's blend-shape tokens and (F, S) weights at ``time_codes`` (None when it has no weights)."""
+    animation = UsdSkel.Animation(animation_prim)
+    tokens = [str(token) for token in (animation.GetBlendShapesAttr().Get() or [])]
+    attribute = animation.GetBlendShapeWeightsAttr()
+    if not tokens or not attribute or not attribute.HasAuthoredValue():
+        return tokens, None
+    rows = []
+    for time_code in time_codes:
+        value = attribute.Get(float(time_code))
+        if value is None or len(value) != len(tokens):
+            raise BadDataError(f"blendShapeWeights has {0 if value is None else len(value)} entries at time {time_code}, "
+                               f"expected {len(tokens)}", where=str(attribute.GetPath()))
+        rows.append(np.array(value, dtype=np.float64))
+    return tokens, np.array(rows)

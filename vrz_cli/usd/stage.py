@@ -26,7 +26,6 @@ never retimed; samples are authored at integer time codes = frames.
 from __future__ import annotations
 
 import contextlib
-import logging
 import os
 import shutil
 import tempfile
@@ -34,10 +33,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Iterator
 
-from vrz_cli.io.atomic import atomic_output, make_folder
-from vrz_cli.errors import BadDataError, LayerPermissionError, UsageError
+from pxr import Sdf, Tf, Usd, UsdGeom
 
-logger = logging.getLogger(__name__)
+from vrz_cli.core.names import make_identifier
+from vrz_cli.io.atomic import atomic_output, make_folder
+from vrz_cli.errors import BadDataError, LayerPermissionError, UsageError, output_exists_error
+
 
 ENTITIES = ("skeleton", "motion", "integument", "musculature", "speech", "graph")
 # Sublayer order is strongest first; entities author disjoint prims and
@@ -47,15 +48,26 @@ LAYER_FORMATS = ("usda", "usdc")
 # Above this many joint samples (frames × joints) motion is stored as crate:
 # text layers of that size are slow to write and read and several MB large.
 USDC_THRESHOLD = 50_000
+# Meshes with more values than this (point and blend-shape offset components)
+# go into a crate integument layer: as text they run to tens of MB and parse slowly.
+INTEGUMENT_USDC_VALUES = 300_000
 
 
-def make_identifier(text: str, prefix: str) -> str:
-    """A valid USD identifier from ``text``; ``prefix`` goes before a leading digit (``01_01`` → ``clip_01_01``)."""
-    from pxr import Tf
+MOTION_LAYER_FORMATS = ("auto", *LAYER_FORMATS)
+"""Values of a step's ``layer_format`` for its motion layer: auto, usda or usdc."""
 
-    if not text or not (text[0].isalpha() or text[0] == "_"):
-        text = f"{prefix}{text}"
-    return Tf.MakeValidIdentifier(text)
+
+def motion_layer_format(layer_format: str, samples: int) -> str:
+    """``usda`` or ``usdc`` for a motion layer of ``samples`` joint samples (frames × joints).
+
+    ``layer_format`` is ``usda``, ``usdc`` or ``auto`` (crate above
+    :data:`USDC_THRESHOLD` samples).
+    """
+    if layer_format in LAYER_FORMATS:
+        return layer_format
+    if layer_format != "auto":
+        raise UsageError(f"layer_format must be usda, usdc or auto, got {layer_format!r}", parameters=("layer_format",))
+    return "usdc" if samples > USDC_THRESHOLD else "usda"
 
 
 def prim_name_for(name: str) -> str:
@@ -71,13 +83,13 @@ def _atomic_export(layer, final_path: Path) -> None:
             raise BadDataError("could not write layer", where=final_path)
 
 
-def _check_new_output(folder: Path, force: bool) -> None:
+def check_new_output(folder: Path, force: bool) -> None:
     """Refuse an output folder named after an entity layer, or an existing one without ``force``."""
     if folder.name in ENTITIES:
         # The root layer <name>.usda would be the entity layer of that name.
         raise UsageError(f"an asset may not be named after a layer ({folder.name!r}); choose another output name", where=folder)
     if folder.exists() and not force:
-        raise UsageError("output exists (use --force to replace it)", where=folder)
+        raise output_exists_error(folder)
 
 
 def _move_into_place(staging: Path, final: Path) -> None:
@@ -129,8 +141,6 @@ class View:
     """
 
     def __init__(self, stage) -> None:
-        from pxr import Tf, Usd
-
         self._stage = stage
         self._pending = ChangeSet()
         self._listener = Tf.Notice.Register(Usd.Notice.ObjectsChanged, self._on_objects_changed, stage)
@@ -166,8 +176,6 @@ class Controller:
     """
 
     def __init__(self, asset: "Asset", entity: str) -> None:
-        from pxr import Sdf, Tf, Usd
-
         self._asset = asset
         self.entity = entity
         self.layer = asset.layer(entity)
@@ -189,8 +197,6 @@ class Controller:
 
     def edit_target_for(self, entity: str):
         """The EditTarget for ``entity``; any entity but this controller's is refused."""
-        from pxr import Usd
-
         if entity != self.entity:
             raise LayerPermissionError(
                 f"step owning layer {self.entity!r} may not write layer {entity!r}", where=self._asset.layer_path(entity)
@@ -264,8 +270,6 @@ class Asset:
     """An open layered asset. Use :meth:`open` or :meth:`create`."""
 
     def __init__(self, root_path: Path, only: tuple[str, ...] | None = None) -> None:
-        from pxr import Sdf, Usd
-
         self.root_path = Path(root_path)
         self.folder = self.root_path.parent
         self.name = self.root_path.stem
@@ -303,8 +307,6 @@ class Asset:
     @classmethod
     def open(cls, path: str | os.PathLike, *, only: tuple[str, ...] | None = None) -> "Asset":
         """Open an asset; ``only`` names the default prim's children to compose (all when None)."""
-        from pxr import Tf
-
         root = cls.resolve_root(path)
         try:
             return cls(root, only)
@@ -321,7 +323,7 @@ class Asset:
         complete.
         """
         folder = Path(folder)
-        _check_new_output(folder, force)
+        check_new_output(folder, force)
         if settings.motion_format not in LAYER_FORMATS:
             raise UsageError(f"layer format must be one of {LAYER_FORMATS}, got {settings.motion_format!r}")
         folder.parent.mkdir(parents=True, exist_ok=True)
@@ -352,7 +354,7 @@ class Asset:
         target = output.resolve()
         if target == source_folder or source_folder in target.parents:
             raise UsageError("the output must be a new folder outside the source asset", where=output)
-        _check_new_output(output, force)
+        check_new_output(output, force)
         output.parent.mkdir(parents=True, exist_ok=True)
         staging = make_folder(tempfile.mkdtemp(prefix=f".{output.name}.", dir=output.parent))
         try:
@@ -372,8 +374,6 @@ class Asset:
 
     @staticmethod
     def _write_new(folder: Path, name: str, settings: StageSettings) -> Path:
-        from pxr import Sdf, UsdGeom
-
         if settings.up_axis not in ("Y", "Z"):
             raise UsageError(f"up axis must be Y or Z, got {settings.up_axis!r}")
         prim_name = prim_name_for(name)
@@ -414,8 +414,6 @@ class Asset:
         return (self.folder / self._layer_files[entity]).resolve()
 
     def layer(self, entity: str):
-        from pxr import Sdf
-
         path = self.layer_path(entity)
         layer = Sdf.Layer.Find(str(path)) or Sdf.Layer.FindOrOpen(str(path))
         if layer is None:
@@ -426,8 +424,6 @@ class Asset:
         return list(self.stage.GetLayerStack(includeSessionLayers=True))
 
     def find_layer(self, identifier: str):
-        from pxr import Sdf
-
         return Sdf.Layer.Find(identifier)
 
     def entities(self) -> tuple[str, ...]:
@@ -448,6 +444,16 @@ class Asset:
     def time_codes_per_second(self) -> float:
         return float(self.stage.GetTimeCodesPerSecond())
 
+    @property
+    def up_axis(self) -> str:
+        """The stage's up axis, ``"Y"`` or ``"Z"``."""
+        return str(UsdGeom.GetStageUpAxis(self.stage))
+
+    @property
+    def meters_per_unit(self) -> float:
+        """Metres per stage unit (``metersPerUnit``; vrz writes 1)."""
+        return float(UsdGeom.GetStageMetersPerUnit(self.stage))
+
     def set_layer_format(self, entity: str, layer_format: str) -> None:
         """Store an entity layer as ``usda`` or ``usdc``: a new file, then the root's sublayer list.
 
@@ -460,8 +466,6 @@ class Asset:
         old_path = self.layer_path(entity)
         if old_path.suffix == f".{layer_format}":
             return
-        from pxr import Sdf
-
         new_path = old_path.with_suffix(f".{layer_format}")
         converted = Sdf.Layer.CreateAnonymous(f".{layer_format}")
         converted.TransferContent(self.layer(entity))

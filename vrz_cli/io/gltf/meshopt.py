@@ -3,9 +3,9 @@
 glTF files written by gltfpack or glTF-Transform often compress their buffer
 views with the meshoptimizer codecs. The bytes in the buffer are then not the
 accessor values; :func:`decode_meshopt_document` returns a copy of a
-:class:`~vrz_cli.io.gltf.codec.GltfDocument` in which every compressed buffer view has
+:class:`~vrz_cli.io.gltf.read.GltfDocument` in which every compressed buffer view has
 been decoded into one extra in-memory buffer, so that
-:func:`vrz_cli.io.gltf.codec.accessor_array` reads it like any other view.
+:func:`vrz_cli.io.gltf.read.accessor_array` reads it like any other view.
 
 The bitstreams are implemented from the extension specifications (Khronos
 ``EXT_meshopt_compression`` and its successor ``KHR_meshopt_compression``):
@@ -24,14 +24,8 @@ Python loop over data blocks (one per byte of the element per 256 elements),
 not over groups or elements. The triangle codec keeps two FIFOs whose state
 depends on every previous triangle, so it is a loop over triangles.
 
-Quantized attributes (``KHR_mesh_quantization``) need no decoding beyond the
-normalized-integer rule, see :func:`dequantize`. The dequantization *scale and
-offset* are not in the accessor: for a mesh without skin they are the mesh
-node's transform, for a skinned mesh they are folded into the skin's
-``inverseBindMatrices``. An importer must therefore apply node transforms
-(static meshes) and inverse bind matrices (skinned meshes) to quantized
-positions; reading the accessor alone gives values in [-1, 1] or integer grid
-units, not metres.
+Quantized attributes (``KHR_mesh_quantization``) are checked and dequantized
+in :mod:`vrz_cli.io.gltf.quantization`.
 """
 
 from __future__ import annotations
@@ -45,7 +39,7 @@ from typing import Any
 import numpy as np
 
 from vrz_cli.errors import ParseError
-from vrz_cli.io.gltf.codec import COMPONENT_DTYPES, GltfDocument
+from vrz_cli.io.gltf.read import GltfDocument, json_pointer
 
 logger = logging.getLogger(__name__)
 
@@ -54,13 +48,11 @@ __all__ = [
     "MESHOPT_EXTENSIONS",
     "MODES",
     "apply_filter",
-    "check_quantized_attribute",
     "decode_buffer_view",
     "decode_index_buffer",
     "decode_index_sequence",
     "decode_meshopt_document",
     "decode_vertex_buffer",
-    "dequantize",
 ]
 
 MESHOPT_EXTENSIONS = ("EXT_meshopt_compression", "KHR_meshopt_compression")
@@ -679,10 +671,6 @@ def _extension_int(extension: Mapping[str, Any], key: str, *, where: str, defaul
     return value
 
 
-def _pointer(source: str, *parts: object) -> str:
-    return f"{source}#/" + "/".join(str(part).replace("~", "~0").replace("/", "~1") for part in parts)
-
-
 def decode_meshopt_document(doc: GltfDocument) -> GltfDocument:
     """A copy of ``doc`` in which every meshopt-compressed buffer view is plain.
 
@@ -700,7 +688,7 @@ def decode_meshopt_document(doc: GltfDocument) -> GltfDocument:
     """
     views = doc.json.get("bufferViews", [])
     if not isinstance(views, list):
-        raise _fail(f"'bufferViews' must be an array, got {type(views).__name__}", _pointer(doc.source, "bufferViews"))
+        raise _fail(f"'bufferViews' must be an array, got {type(views).__name__}", json_pointer(doc.source, "bufferViews"))
     compressed: list[tuple[int, str, dict[str, Any]]] = []
     for view_index, view in enumerate(views):
         extensions = view.get("extensions") if isinstance(view, dict) else None
@@ -708,11 +696,11 @@ def decode_meshopt_document(doc: GltfDocument) -> GltfDocument:
             continue
         names = [name for name in MESHOPT_EXTENSIONS if name in extensions]
         if len(names) > 1:
-            raise _fail("bufferView uses both EXT_ and KHR_meshopt_compression", _pointer(doc.source, "bufferViews", view_index, "extensions"))
+            raise _fail("bufferView uses both EXT_ and KHR_meshopt_compression", json_pointer(doc.source, "bufferViews", view_index, "extensions"))
         if names:
             extension = extensions[names[0]]
             if not isinstance(extension, dict):
-                raise _fail(f"{names[0]} must be an object, got {extension!r}", _pointer(doc.source, "bufferViews", view_index, "extensions", names[0]))
+                raise _fail(f"{names[0]} must be an object, got {extension!r}", json_pointer(doc.source, "bufferViews", view_index, "extensions", names[0]))
             compressed.append((view_index, names[0], extension))
     if not compressed:
         return doc
@@ -723,7 +711,7 @@ def decode_meshopt_document(doc: GltfDocument) -> GltfDocument:
     decoded_length = 0
     new_buffer_index = len(doc.buffers)
     for view_index, name, extension in compressed:
-        where = _pointer(doc.source, "bufferViews", view_index, "extensions", name)
+        where = json_pointer(doc.source, "bufferViews", view_index, "extensions", name)
         view = document["bufferViews"][view_index]
         buffer_index = extension.get("buffer")
         if isinstance(buffer_index, bool) or not isinstance(buffer_index, int) or not 0 <= buffer_index < len(doc.buffers):
@@ -776,91 +764,3 @@ def decode_meshopt_document(doc: GltfDocument) -> GltfDocument:
             del document["extensionsRequired"]
     logger.debug("%s: decoded %d meshopt views, %d bytes, in %.3f s", doc.source, len(compressed), decoded_length, time.perf_counter() - started)
     return GltfDocument(json=document, buffers=[*doc.buffers, b"".join(decoded_parts)], path=doc.path, source=doc.source)
-
-
-# ---------------------------------------------------------------------------
-# KHR_mesh_quantization
-
-_FLOAT = 5126
-_BYTE, _UNSIGNED_BYTE, _SHORT, _UNSIGNED_SHORT = 5120, 5121, 5122, 5123
-_ANY_INTEGER = {(_BYTE, False), (_BYTE, True), (_UNSIGNED_BYTE, False), (_UNSIGNED_BYTE, True),
-                (_SHORT, False), (_SHORT, True), (_UNSIGNED_SHORT, False), (_UNSIGNED_SHORT, True)}
-_SIGNED_NORMALIZED = {(_BYTE, True), (_SHORT, True)}
-_UNSIGNED_NORMALIZED = {(_UNSIGNED_BYTE, True), (_UNSIGNED_SHORT, True)}
-# Allowed (componentType, normalized) per attribute with KHR_mesh_quantization, plus the core types.
-_MESH_ATTRIBUTES: dict[str, tuple[tuple[str, ...], set[tuple[int, bool]]]] = {
-    "POSITION": (("VEC3",), {(_FLOAT, False)} | _ANY_INTEGER),
-    "NORMAL": (("VEC3",), {(_FLOAT, False)} | _SIGNED_NORMALIZED),
-    "TANGENT": (("VEC4",), {(_FLOAT, False)} | _SIGNED_NORMALIZED),
-    "TEXCOORD": (("VEC2",), {(_FLOAT, False)} | _ANY_INTEGER),
-    "COLOR": (("VEC3", "VEC4"), {(_FLOAT, False)} | _UNSIGNED_NORMALIZED),
-    "JOINTS": (("VEC4",), {(_UNSIGNED_BYTE, False), (_UNSIGNED_SHORT, False)}),
-    "WEIGHTS": (("VEC4",), {(_FLOAT, False)} | _UNSIGNED_NORMALIZED),
-}
-_TARGET_ATTRIBUTES: dict[str, tuple[tuple[str, ...], set[tuple[int, bool]]]] = {
-    "POSITION": (("VEC3",), {(_FLOAT, False), (_BYTE, False), (_BYTE, True), (_SHORT, False), (_SHORT, True)}),
-    "NORMAL": (("VEC3",), {(_FLOAT, False)} | _SIGNED_NORMALIZED),
-    "TANGENT": (("VEC3",), {(_FLOAT, False)} | _SIGNED_NORMALIZED),
-    "TEXCOORD": (("VEC2",), {(_FLOAT, False)} | _ANY_INTEGER),
-    "COLOR": (("VEC3", "VEC4"), {(_FLOAT, False)} | _UNSIGNED_NORMALIZED),
-}
-
-
-def check_quantized_attribute(semantic: str, accessor: Mapping[str, Any], *, morph_target: bool = False, where: str | None = None) -> None:
-    """Raise :class:`ParseError` unless the accessor's type is allowed for ``semantic``.
-
-    The allowed types are core glTF 2.0 plus ``KHR_mesh_quantization`` (for
-    mesh attributes and for morph-target attributes, ``morph_target=True``).
-    ``TEXCOORD_0``, ``COLOR_1`` … are looked up by their prefix; application
-    attributes (``_NAME``) accept anything.
-    """
-    if semantic.startswith("_"):
-        return
-    base = semantic.split("_", 1)[0] if semantic.split("_", 1)[0] in ("TEXCOORD", "COLOR", "JOINTS", "WEIGHTS") else semantic
-    table = _TARGET_ATTRIBUTES if morph_target else _MESH_ATTRIBUTES
-    if base not in table:
-        raise _fail(f"attribute {semantic!r} is not allowed{' in a morph target' if morph_target else ''}", where)
-    types, components = table[base]
-    accessor_type = accessor.get("type")
-    if accessor_type not in types:
-        raise _fail(f"attribute {semantic!r} must have type {' or '.join(types)}, got {accessor_type!r}", where)
-    key = (accessor.get("componentType"), bool(accessor.get("normalized", False)))
-    if key not in components:
-        raise _fail(
-            f"attribute {semantic!r} cannot use componentType {key[0]!r} with normalized={key[1]!r}"
-            f"{' in a morph target' if morph_target else ''} (core glTF and KHR_mesh_quantization)",
-            where,
-        )
-
-
-def dequantize(values: np.ndarray, accessor: Mapping[str, Any]) -> np.ndarray:
-    """float32 values of a (possibly quantized) accessor, by the glTF normalization rule.
-
-    ``values`` are the accessor's stored values, e.g. from
-    ``accessor_array(doc, i, raw=True)``. For ``normalized`` integers:
-    ``max(c / 127, -1)`` (BYTE), ``c / 255`` (UNSIGNED_BYTE),
-    ``max(c / 32767, -1)`` (SHORT), ``c / 65535`` (UNSIGNED_SHORT). Integers
-    that are not normalized are converted as they are (grid units). Float
-    input is returned as float32 unchanged, so values that were already
-    normalized by ``accessor_array`` pass through.
-
-    This is *not* the full dequantization of positions: the scale and offset
-    live in the node transform (static meshes) or the inverse bind matrices
-    (skinned meshes), which the importer must apply.
-    """
-    values = np.asarray(values)
-    component_type = accessor.get("componentType")
-    if component_type not in COMPONENT_DTYPES:
-        raise _fail(f"unknown componentType {component_type!r}", None)
-    if values.dtype.kind == "f":
-        return values.astype(np.float32)
-    expected = COMPONENT_DTYPES[component_type].newbyteorder("=")
-    if values.dtype.newbyteorder("=") != expected:
-        raise _fail(f"values have dtype {values.dtype!r} but the accessor's componentType {component_type!r} stores {expected!r}", None)
-    if not accessor.get("normalized", False):
-        return values.astype(np.float32)
-    scale = np.float32(np.iinfo(values.dtype).max)
-    result = values.astype(np.float32) / scale
-    if values.dtype.kind == "i":
-        result = np.maximum(result, np.float32(-1.0))
-    return result.astype(np.float32)

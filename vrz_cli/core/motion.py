@@ -1,0 +1,183 @@
+"""Joint motion as arrays: resampling, the same-skeleton test, leg length and foot contacts.
+
+Pure numpy; one implementation of each, shared by retargeting, BVH import
+and motion graphs. Conventions as in :mod:`vrz_cli.core.quat`: quaternions
+x, y, z, w (w last), **Y up**, positions in **metres**, time in **seconds**.
+Motion arrays are joint-local, frame-major: translations (F, J, 3) and
+rotations (F, J, 4); frame ``f`` of a clip at ``frames_per_second`` is at
+``f / frames_per_second`` seconds.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Sequence
+
+import numpy as np
+
+from vrz_cli.core import quat
+from vrz_cli.errors import BadDataError
+
+__all__ = [
+    "resample",
+    "calibration_frames",
+    "skeleton_mismatch",
+    "leg_length",
+    "point_speeds",
+    "debounce",
+    "foot_contacts",
+]
+
+SAME_SKELETON_TOLERANCE = 1e-3
+"""Bone offsets of one skeleton may differ by this fraction of its size (float32 round trips, unit rounding)."""
+
+
+def resample(translations: np.ndarray, rotations: np.ndarray, source_rate: float, target_rate: float):
+    """Resample (F, J, ·) joint arrays from ``source_rate`` to ``target_rate`` frames per second.
+
+    Frames at ``k / target_rate`` seconds from 0 up to the source's last
+    frame time (within half a target frame); translations are interpolated
+    linearly, rotations by slerp and made continuous (one hemisphere from
+    frame to frame). Equal rates return the arrays unchanged.
+    """
+    if abs(source_rate - target_rate) < 1e-9:
+        return translations, rotations
+    duration = (translations.shape[0] - 1) / source_rate
+    times = np.arange(0.0, duration + 0.5 / target_rate, 1.0 / target_rate)
+    position = np.clip(times * source_rate, 0, translations.shape[0] - 1)
+    lower = np.floor(position).astype(np.int64)
+    upper = np.minimum(lower + 1, translations.shape[0] - 1)
+    fraction = (position - lower)[:, None, None]
+    new_translations = translations[lower] + fraction * (translations[upper] - translations[lower])
+    new_rotations = quat.slerp(rotations[lower], rotations[upper], np.broadcast_to(fraction[..., 0], rotations[lower].shape[:-1]))
+    return new_translations, quat.make_continuous(new_rotations)
+
+
+def calibration_frames(local_rotations: np.ndarray) -> int:
+    """1 when frame 0 of rotations (F, J, 4) is a calibration pose (CMU's T-pose) the motion jumps out of, else 0.
+
+    The largest joint rotation between frames 0 and 1 is compared with the
+    largest between later neighbours: captured motion moves a few degrees a
+    frame, a calibration frame tens of degrees in one step.
+    """
+    if local_rotations.shape[0] < 4:
+        return 0
+    steps = np.abs(np.einsum("fjc,fjc->fj", local_rotations[1:], local_rotations[:-1]))
+    angles = 2.0 * np.arccos(np.minimum(steps, 1.0)).max(axis=1)
+    typical = float(np.median(angles[1:]))
+    return int(angles[0] > max(math.radians(20.0), 10.0 * typical))
+
+
+def skeleton_mismatch(
+    names_a: Sequence[str],
+    parents_a: np.ndarray,
+    offsets_a: np.ndarray,
+    names_b: Sequence[str],
+    parents_b: np.ndarray,
+    offsets_b: np.ndarray,
+    *,
+    size: float,
+) -> str | None:
+    """Why skeleton b differs from skeleton a, or None when clips of one fit the other.
+
+    Skeletons match when their joint names (compared only when both are
+    given; an empty sequence means unnamed) and parents are equal and every non-root bone offset (J, 3), metres, lies
+    within :data:`SAME_SKELETON_TOLERANCE` × ``size`` metres of the other's.
+    The roots' offsets are not compared: a root's translation places the
+    body in the world, it is not a bone. ``size`` is the skeleton's scale in
+    metres (its height, or the sum of its bone lengths).
+    """
+    names_a, names_b = tuple(names_a), tuple(names_b)
+    if names_a and names_b and names_a != names_b:
+        return (f"joint names differ ({len(names_b)} joints named {list(names_b[:3])!r}… against "
+                f"{len(names_a)} named {list(names_a[:3])!r}…)")
+    parents_a = np.asarray(parents_a, dtype=np.int64)
+    parents_b = np.asarray(parents_b, dtype=np.int64)
+    if not np.array_equal(parents_a, parents_b):
+        return f"hierarchies differ (parents {parents_b.tolist()!r} against {parents_a.tolist()!r})"
+    bones = parents_a >= 0
+    difference = np.asarray(offsets_b, dtype=np.float64)[bones] - np.asarray(offsets_a, dtype=np.float64)[bones]
+    deviation = float(np.max(np.linalg.norm(difference, axis=-1), initial=0.0))
+    if deviation > SAME_SKELETON_TOLERANCE * max(float(size), 1e-9):
+        return f"bone offsets differ by up to {deviation:.4g} m"
+    return None
+
+
+def leg_length(legs: Iterable[tuple[np.ndarray, np.ndarray]]) -> float:
+    """Mean thigh + shank length in metres over ``legs``, each a (thigh, shank) pair of bone vectors (3,).
+
+    The thigh runs from hip to knee, the shank from knee to ankle; the scale
+    of foot-contact thresholds and of the retargeting's leg ratio.
+    """
+    lengths = [np.linalg.norm(thigh) + np.linalg.norm(shank) for thigh, shank in legs]
+    if not lengths:
+        raise BadDataError("no legs to measure: legs is empty")
+    return float(np.mean(lengths))
+
+
+def point_speeds(positions: np.ndarray, frames_per_second: float) -> np.ndarray:
+    """Speeds (F, …) in m/s of points (F, …, 3): central differences inside, one-sided at both ends."""
+    positions = np.asarray(positions, dtype=np.float64)
+    change = np.zeros_like(positions)
+    change[1:-1] = 0.5 * (positions[2:] - positions[:-2])
+    if positions.shape[0] > 1:
+        change[0] = positions[1] - positions[0]
+        change[-1] = positions[-1] - positions[-2]
+    return np.linalg.norm(change, axis=-1) * frames_per_second
+
+
+def debounce(flags: np.ndarray, shortest: int) -> np.ndarray:
+    """Booleans (F, …) with interior gaps, then interior runs, shorter than ``shortest`` frames flipped.
+
+    A run that touches the first or last frame is never interior. Columns
+    (the trailing axes) are treated one by one.
+    """
+    flags = np.asarray(flags, dtype=bool)
+    frame_count = flags.shape[0]
+    result = flags.reshape(frame_count, -1).copy()
+    for column in range(result.shape[1]):
+        values = result[:, column]
+        for flipped_value in (False, True):
+            change = np.flatnonzero(values[1:] != values[:-1]) + 1
+            starts = np.concatenate(([0], change))
+            ends = np.concatenate((change, [frame_count]))
+            lengths = ends - starts
+            interior = (starts > 0) & (ends < frame_count)
+            flip = (values[starts] == flipped_value) & (lengths < shortest) & interior
+            values = np.where(np.repeat(flip, lengths), ~values, values)
+        result[:, column] = values
+    return result.reshape(flags.shape)
+
+
+def foot_contacts(
+    positions: np.ndarray,
+    frames_per_second: float,
+    leg: float,
+    *,
+    height_factor: float,
+    speed_factor: float,
+    shortest_seconds: float = 0.0,
+    speeds: np.ndarray | None = None,
+) -> np.ndarray:
+    """(F, …) booleans: a contact point (ankle, toe) at world ``positions`` (F, …, 3), metres, Y up, is planted.
+
+    A point is planted at a frame when it is within ``height_factor × leg``
+    metres of its ground level (the 5th percentile of its own height over
+    the clip) and no faster than ``speed_factor × leg`` per second
+    (:func:`point_speeds`, or ``speeds`` when the caller has them). With
+    ``shortest_seconds`` > 0, interior runs and gaps shorter than that are
+    taken as threshold flicker and flipped (:func:`debounce`). ``leg`` is
+    the leg length in metres (:func:`leg_length`).
+    """
+    positions = np.asarray(positions, dtype=np.float64)
+    if speeds is None:
+        speeds = point_speeds(positions, frames_per_second)
+    heights = positions[..., 1]
+    if heights.shape[0] == 0:
+        return np.zeros(heights.shape, dtype=bool)
+    ground = np.percentile(heights, 5.0, axis=0)
+    planted = (heights - ground <= height_factor * leg) & (speeds <= speed_factor * leg)
+    shortest = max(1, int(np.rint(shortest_seconds * frames_per_second))) if shortest_seconds > 0.0 else 0
+    if shortest > 1:
+        planted = debounce(planted, shortest)
+    return planted

@@ -1,0 +1,595 @@
+"""The transition cost Θ of motion graphs on an analysis grid, blockwise in float32, and its local minima.
+
+Pure numpy; conventions as in :mod:`vrz_cli.graph.clip` (Y up, metres,
+seconds, quaternions x, y, z, w). Reading of the formula (Wang and
+Bodenheimer 2003, eq. 3.6, as VRZula formulates it):
+
+* ``Θ(t1, t2) = Σ_i u_i |P1(t1 + s_i), P2(t2 − Δt + s_i)|`` over
+  ``s = (0, Δt/2, Δt)`` with ``u = (2/5, 1/5, 2/5)`` and the posture
+  distance of :mod:`vrz_cli.graph.features`: the blend runs over
+  ``[t1, t1 + Δt]`` of the source clip and ``[t2 − Δt, t2]`` of the target,
+  so a transition edge goes from node (clip 1, t1) to node (clip 2, t2) and
+  lasts ``Δt`` seconds.
+* Θ is evaluated on an *analysis grid*: every clip resampled near 30 Hz, at
+  the rate that puts ``Δt/2`` on a whole number of samples, so the three
+  samples of Θ fall on grid frames.
+* The complete search scans all sample pairs in blocks of float32 (never a
+  dense N×N matrix), with the velocity term as a lower bound that skips
+  joint terms where Θ cannot get below θ.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+
+from vrz_cli.core import quat
+from vrz_cli.errors import BadDataError, UsageError
+from vrz_cli.graph.clip import Clip, JointFrames, check_same_skeleton
+from vrz_cli.graph.contacts import CONTACT_HEIGHT_FACTOR, CONTACT_SPEED_FACTOR, contact_tables, runs_ahead
+from vrz_cli.graph.features import PostureFeatures, feature_distance, posture_features, resolve_weights, table_features
+
+__all__ = [
+    "DEFAULT_BLEND_WINDOW",
+    "DEFAULT_THRESHOLD",
+    "SAMPLE_WEIGHTS",
+    "AnalysisGrid",
+    "analysis_grid",
+    "direct_theta",
+    "DistanceBlocks",
+    "block_ranges",
+    "settled_minima_in",
+    "transition_cost_matrix",
+    "transition_costs",
+]
+
+DEFAULT_BLEND_WINDOW = 0.3
+"""Blend window Δt in seconds."""
+
+DEFAULT_THRESHOLD = 0.45
+"""Default θ_max for Θ (radians plus s/m·m/s, see the module docstring); tuned on CMU walks."""
+
+SAMPLE_WEIGHTS = (0.4, 0.2, 0.4)
+"""Weights u of the three samples (0, Δt/2, Δt) of the transition cost."""
+
+
+@dataclass(frozen=True, eq=False)
+class AnalysisGrid:
+    """All clips resampled at one rate and concatenated, with their features.
+
+    ``rate`` (Hz) makes ``half`` samples span Δt/2. Sample ``n`` belongs to
+    clip ``clip_of[n]`` at ``times[n]`` seconds; clip ``c`` has samples
+    ``starts[c] …`` (clips are laid out by speed, not in index order). A transition (row ``a``,
+    column ``b``) blends source samples ``a … a + 2·half`` into target samples
+    ``b − 2·half … b``; ``row_valid``/``column_valid`` say where that stays
+    inside the clips; within one clip, jumps shorter than ``minimum_jump``
+    samples are no-ops. ``contacts[c]`` are the native-frame foot contacts of
+    clip ``c`` (:func:`foot_contacts`), ``contact_speeds[c]`` their speeds (m/s).
+    """
+
+    clips: tuple[Clip, ...]
+    rate: float
+    half: int
+    blend_window: float
+    starts: np.ndarray
+    clip_of: np.ndarray
+    times: np.ndarray
+    features: PostureFeatures
+    row_valid: np.ndarray
+    column_valid: np.ndarray
+    minimum_jump: int
+    contacts: tuple[np.ndarray, ...]
+    contact_speeds: tuple[np.ndarray, ...]
+    chain: JointFrames
+
+    @property
+    def size(self) -> int:
+        return int(self.clip_of.shape[0])
+
+    @cached_property
+    def float32_tables(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        rotations = self.features.rotations.astype(np.float32)
+        left = np.ascontiguousarray(rotations.transpose(1, 0, 2))
+        right = np.ascontiguousarray(rotations.transpose(1, 2, 0))
+        velocities = (self.features.root_velocities * self.features.velocity_weight).astype(np.float32)
+        squared = np.einsum("nc,nc->n", velocities, velocities)
+        # One sign per joint brings every sample into a hemisphere around the
+        # joint's mean; where that hemisphere is narrow enough, all pairwise
+        # dot products are non-negative and the |·| pass can be skipped.
+        needs_abs = self._needs_abs()
+        return left, right, velocities, squared, (2.0 * self.features.weights).astype(np.float32), needs_abs
+
+    @cached_property
+    def gather_tables(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Float32 rotations (N, K, 4), weighted velocities (N, 3) and doubled weights (K,) for pair gathers."""
+        return (self.features.rotations.astype(np.float32),
+                (self.features.root_velocities * self.features.velocity_weight).astype(np.float32),
+                (2.0 * self.features.weights).astype(np.float32))
+
+    def _needs_abs(self) -> np.ndarray:
+        rotations = self.features.rotations
+        mean = quat.normalize(rotations.mean(axis=0))
+        closeness = np.einsum("nkc,kc->nk", rotations, mean)
+        return ~(np.min(closeness, axis=0) > math.cos(math.pi / 4) + 1e-6)
+
+    @cached_property
+    def native_contacts(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Native-frame contact tables over all clips, concatenated at ``offsets``.
+
+        Returns ``(offsets (C+1,), foot (F,), points (F,), run (F, 2, P),
+        speed (F, 2, P))``: ``foot`` is the foot (0 left, 1 right) planted
+        alone at a frame or −1, ``points`` the bit mask of its planted contact
+        points (1 ankle, 2 toe), ``run[f, foot, point]`` how many consecutive
+        frames from ``f`` on that point stays planted, ``speed`` its speed.
+        """
+        offsets = np.concatenate(([0], np.cumsum([clip.frame_count for clip in self.clips]))).astype(np.int64)
+        feet, masks, runs = [], [], []
+        for planted in self.contacts:
+            foot_planted = planted.any(axis=2)
+            alone = foot_planted.sum(axis=1) == 1
+            foot = np.where(alone, np.argmax(foot_planted, axis=1), -1)
+            point_bits = (1 << np.arange(planted.shape[2]))
+            chosen = planted[np.arange(planted.shape[0]), np.maximum(foot, 0)]
+            masks.append(np.where(foot >= 0, chosen @ point_bits, 0).astype(np.int64))
+            feet.append(foot)
+            runs.append(runs_ahead(planted))
+        speeds = np.concatenate(self.contact_speeds)
+        return offsets, np.concatenate(feet), np.concatenate(masks), np.concatenate(runs), speeds
+
+    @cached_property
+    def sample_contacts(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Per-sample contact tables for both ends of a transition.
+
+        As a source (row ``a``, native frame t1 nearest ``times[a]``) and as a
+        target (column ``b``, blend start frame ``t2 − Δt``): the single
+        planted foot (−1 if none or both) and its planted-point bit mask;
+        plus the contact points' speeds (N, 2, P) at t1 and at t2.
+        """
+        samples = np.arange(self.size)
+        source_clip, source_frame, target_clip, target_frame, start_frame = self.native_transition_frames(samples, samples)
+        offsets, foot, masks, _, speeds = self.native_contacts
+        source_index = offsets[source_clip] + source_frame
+        start_index = offsets[target_clip] + start_frame
+        return (foot[source_index], masks[source_index], speeds[source_index],
+                foot[start_index], masks[start_index], speeds[offsets[target_clip] + target_frame])
+
+    def contact_pairs(self, rows: np.ndarray, columns: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """For transitions (row, column): ``(ok, foot, point, slide)``.
+
+        ``ok`` when the same single foot is planted at the source frame t1 and
+        at the target's blend start, with a contact point planted in both;
+        ``point`` is the first such point (0 ankle, 1 toe). ``slide`` (m/s) is
+        that point's speed at t1 in the source plus at t2 in the target: the
+        velocity the foot pin takes out of the root at the two ends.
+        """
+        rows = np.asarray(rows, dtype=np.int64)
+        columns = np.asarray(columns, dtype=np.int64)
+        source_foot, source_mask, source_speed, target_foot, target_mask, target_speed = self.sample_contacts
+        chosen_foot = source_foot[rows]
+        common = source_mask[rows] & target_mask[columns]
+        ok = (chosen_foot >= 0) & (chosen_foot == target_foot[columns]) & (common > 0)
+        point = np.where(common & 1, 0, 1)
+        safe_foot = np.maximum(chosen_foot, 0)
+        slide = source_speed[rows, safe_foot, point] + target_speed[columns, safe_foot, point]
+        return ok, chosen_foot, point, slide
+
+    def mask_invalid(self, theta: np.ndarray, rows: np.ndarray, columns: np.ndarray) -> None:
+        """Set ``theta`` (len(rows), len(columns)) to +inf where :meth:`valid_pairs` is false, in place.
+
+        Whole invalid rows and columns are cleared by slices; only blocks that
+        meet one clip on both axes need the dense no-op test.
+        """
+        size = self.size
+        safe_rows = np.clip(rows, 0, size - 1)
+        safe_columns = np.clip(columns, 0, size - 1)
+        row_ok = (rows >= 0) & (rows < size) & self.row_valid[safe_rows]
+        column_ok = (columns >= 0) & (columns < size) & self.column_valid[safe_columns]
+        theta[~row_ok, :] = np.inf
+        theta[:, ~column_ok] = np.inf
+        # A clip's samples are contiguous, so no-op jumps only occur where the
+        # row and column ranges come within a jump of each other.
+        reach = 2 * self.half + self.minimum_jump
+        if rows[0] - reach < columns[-1] and columns[0] - reach < rows[-1]:
+            row_clips = self.clip_of[safe_rows]
+            column_clips = self.clip_of[safe_columns]
+            same = row_clips[:, None] == column_clips[None, :]
+            jump = np.abs(columns[None, :] - rows[:, None] - 2 * self.half) < self.minimum_jump
+            np.putmask(theta, same & jump, np.inf)
+
+    def valid_pairs(self, rows: np.ndarray, columns: np.ndarray) -> np.ndarray:
+        """Which (row, column) pairs are transitions: in range, and not a near no-op within one clip."""
+        rows = np.asarray(rows, dtype=np.int64)
+        columns = np.asarray(columns, dtype=np.int64)
+        inside = (rows >= 0) & (rows < self.size) & (columns >= 0) & (columns < self.size)
+        safe_rows = np.where(inside, rows, 0)
+        safe_columns = np.where(inside, columns, 0)
+        valid = inside & self.row_valid[safe_rows] & self.column_valid[safe_columns]
+        same_clip = self.clip_of[safe_rows] == self.clip_of[safe_columns]
+        no_op = same_clip & (np.abs(safe_columns - safe_rows - 2 * self.half) < self.minimum_jump)
+        return valid & ~no_op
+
+    def native_transition_frames(self, rows: np.ndarray, columns: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(source clip, source frame t1, target clip, target frame t2, target blend start frame) in native frames."""
+        rows = np.asarray(rows, dtype=np.int64)
+        columns = np.asarray(columns, dtype=np.int64)
+        source_clip = self.clip_of[rows]
+        target_clip = self.clip_of[columns]
+        source_rate = np.array([clip.frames_per_second for clip in self.clips])[source_clip]
+        target_rate = np.array([clip.frames_per_second for clip in self.clips])[target_clip]
+        target_count = np.array([clip.frame_count for clip in self.clips])[target_clip]
+        source_count = np.array([clip.frame_count for clip in self.clips])[source_clip]
+        source_frame = np.clip(np.rint(self.times[rows] * source_rate).astype(np.int64), 0, source_count - 1)
+        target_frame = np.clip(np.rint(self.times[columns] * target_rate).astype(np.int64), 0, target_count - 1)
+        start_frame = np.clip(np.rint(target_frame - self.blend_window * target_rate).astype(np.int64), 0, target_count - 1)
+        return source_clip, source_frame, target_clip, target_frame, start_frame
+
+
+def analysis_grid(
+    clips: Sequence[Clip],
+    *,
+    blend_window: float,
+    analysis_rate: float,
+    joint_weights,
+    velocity_weight: float,
+    minimum_jump: float,
+    height_factor: float = CONTACT_HEIGHT_FACTOR,
+    speed_factor: float = CONTACT_SPEED_FACTOR,
+) -> AnalysisGrid:
+    if not clips:
+        raise UsageError("a motion graph needs at least one clip")
+    if not (blend_window > 0.0 and math.isfinite(blend_window)):
+        raise UsageError(f"blend_window must be a positive number of seconds, got {blend_window!r}")
+    if not (analysis_rate > 0.0 and math.isfinite(analysis_rate)):
+        raise UsageError(f"analysis_rate must be positive, got {analysis_rate!r}")
+    check_same_skeleton(clips)
+    for clip in clips:
+        if min(clip.foot_joints) < 0:
+            raise BadDataError(f"clip {clip.name!r} does not name its foot joints (foot_joints={clip.foot_joints!r})")
+        if clip.duration + 1e-9 < blend_window:
+            raise BadDataError(
+                f"clip {clip.name!r} lasts {clip.duration!r} s, shorter than the blend window of {blend_window!r} s"
+            )
+    # The rate nearest the requested one (not above it) at which Δt/2 is a
+    # whole number of samples, so Θ's three samples are grid samples.
+    half = max(1, int(math.floor(analysis_rate * blend_window / 2.0 + 1e-9)))
+    rate = 2.0 * half / blend_window
+    weights = resolve_weights(clips[0], joint_weights)
+    counts = np.array([int(math.floor(clip.duration * rate + 1e-9)) + 1 for clip in clips], dtype=np.int64)
+    # Clips are laid out slowest first, so the velocity bound of the complete
+    # search can skip whole stretches of slow-against-fast blocks.
+    speeds = [float(np.mean(np.hypot(*np.diff(clip.local_translations[:, clip.root_joint][:, [0, 2]], axis=0).T)))
+              * clip.frames_per_second for clip in clips]
+    layout = np.argsort(speeds, kind="stable")
+    starts = np.zeros(len(clips), dtype=np.int64)
+    starts[layout] = np.concatenate(([0], np.cumsum(counts[layout])[:-1]))
+    clip_of = np.repeat(layout, counts[layout])
+    local = np.arange(int(counts.sum())) - np.repeat(starts[layout], counts[layout])
+    times = local / rate
+    last = np.repeat(counts[layout] - 1, counts[layout])
+    row_valid = local <= last - 2 * half
+    column_valid = local >= 2 * half
+    table = JointFrames.of(clips, list(np.flatnonzero(weights > 0.0)) + [clips[0].root_joint])
+    features = table_features(table, clip_of, times, weights, clips[0].root_joint, 1.0 / rate, velocity_weight)
+    rotations = features.rotations
+    # Hemisphere of each joint around its library mean: makes signed dot
+    # products equal |dot| wherever the rotations cluster (see _needs_abs).
+    mean = quat.normalize(rotations.mean(axis=0))
+    signs = np.where(np.einsum("nkc,kc->nk", rotations, mean) < 0.0, -1.0, 1.0)
+    features = PostureFeatures(
+        root_velocities=features.root_velocities,
+        rotations=rotations * signs[..., None],
+        weights=features.weights,
+        joints=features.joints,
+        velocity_weight=float(velocity_weight),
+    )
+    chain = JointFrames.feet_chains(clips)
+    tables = contact_tables(clips, height_factor, speed_factor, chain)
+    contacts = tuple(table[0] for table in tables)
+    contact_speeds = tuple(table[1] for table in tables)
+    return AnalysisGrid(
+        clips=tuple(clips),
+        rate=rate,
+        half=half,
+        blend_window=float(blend_window),
+        starts=starts,
+        clip_of=clip_of,
+        times=times,
+        features=features,
+        row_valid=row_valid,
+        column_valid=column_valid,
+        minimum_jump=int(math.ceil(minimum_jump * rate)),
+        contacts=contacts,
+        contact_speeds=contact_speeds,
+        chain=chain,
+    )
+
+
+def direct_theta(grid: AnalysisGrid, rows: np.ndarray, columns: np.ndarray, *, chunk: int = 32768) -> np.ndarray:
+    """Θ for (row, column) sample pairs from gathered float32 features, in chunks of bounded memory."""
+    rows = np.asarray(rows, dtype=np.int64).reshape(-1)
+    columns = np.asarray(columns, dtype=np.int64).reshape(-1)
+    rotations, velocities, weights = grid.gather_tables
+    result = np.empty(rows.shape[0])
+    half = grid.half
+    last = grid.size - 1
+    for start in range(0, rows.shape[0], chunk):
+        row_chunk = rows[start:start + chunk]
+        column_chunk = columns[start:start + chunk]
+        total = np.zeros(row_chunk.shape[0], dtype=np.float32)
+        for sample, weight in enumerate(SAMPLE_WEIGHTS):
+            source = np.clip(row_chunk + sample * half, 0, last)
+            target = np.clip(column_chunk - (2 - sample) * half, 0, last)
+            dots = np.abs(np.einsum("pkc,pkc->pk", rotations[source], rotations[target]))
+            np.minimum(dots, 1.0, out=dots)
+            distance = np.arccos(dots, out=dots) @ weights
+            distance += np.linalg.norm(velocities[source] - velocities[target], axis=-1)
+            total += np.float32(weight) * distance
+        result[start:start + chunk] = total
+    return result
+
+
+class DistanceBlocks:
+    """Blockwise float32 posture distances and Θ, the hot loop of the complete search.
+
+    One block of D is ``velocity + Σ_k 2 w_k acos|Q_k Q_kᵀ|`` over a window of
+    samples: K small matrix products (one per weighted joint) feeding one
+    arccos pass and one weighted sum, all in cache-sized buffers. Because D is
+    symmetric, one window serves Θ of block (I, J) and of block (J, I).
+
+    With a ``limit``, the velocity term comes first: it alone is a lower
+    bound of D, so Θ from it alone bounds Θ from below, and the joint terms
+    are only computed over the part of the window (a bounding box) that
+    some Θ below the limit needs. Everything else is +inf. (Clips are laid
+    out on the grid by speed, so slow and fast motion fall into different
+    blocks and those boxes are small or empty.)
+    """
+
+    def __init__(self, grid: AnalysisGrid, block: int, halo: int = 1):
+        self.grid = grid
+        self.block = int(block)
+        self.halo = int(halo)
+        self.margin = 2 * grid.half + int(halo)
+        self.left, self.right, self.velocities, self.squared, self.weights, self.needs_abs = grid.float32_tables
+        self.abs_joints = np.flatnonzero(self.needs_abs)
+        window = self.block + 2 * self.margin
+        self.product_buffer = np.empty(len(self.weights) * window * window, dtype=np.float32)
+        self.sum_buffer = np.empty(window * window, dtype=np.float32)
+        self.window = np.empty((window, window), dtype=np.float32)
+        self.velocity_window = np.empty((window, window), dtype=np.float32)
+
+    def _velocity(self, r0: int, r1: int, c0: int, c1: int, out: np.ndarray) -> None:
+        velocity = self.velocities[r0:r1] @ self.velocities[c0:c1].T
+        velocity *= -2.0
+        velocity += self.squared[r0:r1, None]
+        velocity += self.squared[None, c0:c1]
+        np.maximum(velocity, 0.0, out=velocity)
+        np.sqrt(velocity, out=out)
+
+    def _joints(self, r0: int, r1: int, c0: int, c1: int) -> np.ndarray:
+        rows, columns = r1 - r0, c1 - c0
+        joint_count = len(self.weights)
+        products = self.product_buffer[:joint_count * rows * columns].reshape(joint_count, rows, columns)
+        np.matmul(self.left[:, r0:r1], self.right[:, :, c0:c1], out=products)
+        for joint in self.abs_joints:
+            np.abs(products[joint], out=products[joint])
+        np.minimum(products, 1.0, out=products)
+        np.arccos(products, out=products)
+        summed = self.sum_buffer[:rows * columns]
+        # einsum's own loop: a BLAS matrix-vector product here spawns threads
+        # that cost more than the sum on a busy machine.
+        np.einsum("k,km->m", self.weights, products.reshape(joint_count, -1), out=summed)
+        return summed.reshape(rows, columns)
+
+    def theta_pair(self, i0: int, i1: int, j0: int, j1: int, halo: int, limit: float | None = None
+                   ) -> tuple[np.ndarray, np.ndarray | None]:
+        """Θ over rows [i0−halo, i1+halo) × columns [j0−halo, j1+halo), and the mirrored block (J rows, I columns) unless I == J.
+
+        ``halo`` must not exceed the engine's. With ``limit``, values at or
+        above it may come out as +inf (see the class docstring).
+        """
+        half = self.grid.half
+        margin = self.margin
+        size = self.grid.size
+        row_start, column_start = i0 - margin, j0 - margin
+        size_rows, size_columns = i1 - i0 + 2 * margin, j1 - j0 + 2 * margin
+        window = self.window[:size_rows, :size_columns]
+        window.fill(np.inf)
+        r0, r1 = max(row_start, 0), min(row_start + size_rows, size)
+        c0, c1 = max(column_start, 0), min(column_start + size_columns, size)
+        a0, a1 = i0 - halo - row_start, i1 + halo - row_start
+        b0, b1 = j0 - halo - column_start, j1 + halo - column_start
+        mirrored_wanted = not (i0 == j0 and i1 == j1)
+        if r1 > r0 and c1 > c0:
+            box = (r0, r1, c0, c1)
+            if limit is not None:
+                velocity = self.velocity_window[:size_rows, :size_columns]
+                velocity.fill(np.inf)
+                self._velocity(r0, r1, c0, c1, velocity[r0 - row_start:r1 - row_start, c0 - column_start:c1 - column_start])
+                box = self._needed_box(velocity, a0, a1, b0, b1, limit, mirrored_wanted, row_start, column_start)
+            if box is not None:
+                r0, r1, c0, c1 = box
+                target = window[r0 - row_start:r1 - row_start, c0 - column_start:c1 - column_start]
+                target[...] = self._joints(r0, r1, c0, c1)
+                if limit is not None:
+                    target += self.velocity_window[r0 - row_start:r1 - row_start, c0 - column_start:c1 - column_start]
+                else:
+                    velocity = self.velocity_window[:r1 - r0, :c1 - c0]
+                    self._velocity(r0, r1, c0, c1, velocity)
+                    target += velocity
+        return self._theta_views(window, a0, a1, b0, b1, half, mirrored_wanted)
+
+    @staticmethod
+    def _theta_views(window, a0, a1, b0, b1, half, mirrored_wanted):
+        u0, u1, u2 = SAMPLE_WEIGHTS
+        theta = u0 * window[a0:a1, b0 - 2 * half:b1 - 2 * half]
+        theta += u1 * window[a0 + half:a1 + half, b0 - half:b1 - half]
+        theta += u2 * window[a0 + 2 * half:a1 + 2 * half, b0:b1]
+        if not mirrored_wanted:
+            return theta, None
+        # Θ(b, a) = Σ u_s D(b + s·half, a − (2 − s)·half) = Σ u_s D(a − (2 − s)·half, b + s·half).
+        mirrored = u0 * window[a0 - 2 * half:a1 - 2 * half, b0:b1]
+        mirrored += u1 * window[a0 - half:a1 - half, b0 + half:b1 + half]
+        mirrored += u2 * window[a0:a1, b0 + 2 * half:b1 + 2 * half]
+        return theta, mirrored.T
+
+    def _needed_box(self, velocity, a0, a1, b0, b1, limit, mirrored_wanted, row_start, column_start):
+        """Absolute (r0, r1, c0, c1) of the D samples that Θ below ``limit`` can need, or None."""
+        half = self.grid.half
+        # A hair of slack: the float32 sums of the bound and of Θ round differently.
+        bound_theta, bound_mirrored = self._theta_views(velocity, a0, a1, b0, b1, half, mirrored_wanted)
+        row_low, row_high, column_low, column_high = [], [], [], []
+        need = bound_theta < limit + 1e-4
+        if need.any():
+            rows = np.flatnonzero(need.any(axis=1))
+            columns = np.flatnonzero(need.any(axis=0))
+            row_low.append(a0 + rows[0])
+            row_high.append(a0 + rows[-1] + 2 * half + 1)
+            column_low.append(b0 + columns[0] - 2 * half)
+            column_high.append(b0 + columns[-1] + 1)
+        if bound_mirrored is not None:
+            need = bound_mirrored.T < limit + 1e-4
+            if need.any():
+                rows = np.flatnonzero(need.any(axis=1))
+                columns = np.flatnonzero(need.any(axis=0))
+                row_low.append(a0 + rows[0] - 2 * half)
+                row_high.append(a0 + rows[-1] + 1)
+                column_low.append(b0 + columns[0])
+                column_high.append(b0 + columns[-1] + 2 * half + 1)
+        if not row_low:
+            return None
+        size = self.grid.size
+        r0 = max(min(row_low) + row_start, 0)
+        r1 = min(max(row_high) + row_start, size)
+        c0 = max(min(column_low) + column_start, 0)
+        c1 = min(max(column_high) + column_start, size)
+        if r1 <= r0 or c1 <= c0:
+            return None
+        return r0, r1, c0, c1
+
+
+def block_ranges(size: int, block: int) -> list[tuple[int, int]]:
+    return [(start, min(start + block, size)) for start in range(0, size, block)]
+
+
+_NEIGHBOURS = ((-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1))
+
+
+def settled_minima_in(grid: AnalysisGrid, theta: np.ndarray, row0: int, column0: int, halo: int, threshold: float,
+                       epsilon: int, slide_weight: float):
+    """Local minima of a Θ block below ``threshold``, each settled on its best clean pair within ±epsilon.
+
+    ``theta`` covers rows ``row0 − halo …`` and columns ``column0 − halo …``
+    (halo ≥ max(1, epsilon)); it is overwritten with +inf where no transition
+    is allowed. A sample is a minimum when no valid 8-neighbour is lower
+    (plateaus keep their first sample in raster order). Settling is
+    :func:`_settle_on_contacts` done on the block's own Θ values.
+    """
+    rows_all = np.arange(row0 - halo, row0 - halo + theta.shape[0])
+    columns_all = np.arange(column0 - halo, column0 - halo + theta.shape[1])
+    grid.mask_invalid(theta, rows_all, columns_all)
+    height, width = theta.shape[0] - 2 * halo, theta.shape[1] - 2 * halo
+    inner = theta[halo:halo + height, halo:halo + width]
+    # The left and right neighbours are tested densely first: that thins the
+    # sub-threshold samples (valleys run diagonally) before any gather.
+    candidates = inner < threshold
+    candidates &= inner < theta[halo:halo + height, halo - 1:halo - 1 + width]
+    candidates &= inner <= theta[halo:halo + height, halo + 1:halo + 1 + width]
+    local_rows, local_columns = np.nonzero(candidates)
+    if local_rows.size == 0:
+        return None
+    values = inner[local_rows, local_columns]
+    is_minimum = np.ones(local_rows.size, dtype=bool)
+    for step_row, step_column in _NEIGHBOURS:
+        if step_row == 0:
+            continue
+        neighbour = theta[local_rows + halo + step_row, local_columns + halo + step_column]
+        earlier = step_row < 0 or (step_row == 0 and step_column < 0)
+        is_minimum &= (values < neighbour) if earlier else (values <= neighbour)
+    local_rows, local_columns = local_rows[is_minimum], local_columns[is_minimum]
+    if local_rows.size == 0:
+        return None
+    steps = np.arange(-epsilon, epsilon + 1)
+    step_rows, step_columns = (values.ravel() for values in np.meshgrid(steps, steps, indexing="ij"))
+    near_rows = local_rows[:, None] + step_rows[None, :]
+    near_columns = local_columns[:, None] + step_columns[None, :]
+    near_theta = theta[near_rows + halo, near_columns + halo]
+    absolute_rows = np.clip(near_rows + row0, 0, grid.size - 1)
+    absolute_columns = np.clip(near_columns + column0, 0, grid.size - 1)
+    same_clips = (grid.clip_of[absolute_rows] == grid.clip_of[local_rows + row0][:, None]) & (
+        grid.clip_of[absolute_columns] == grid.clip_of[local_columns + column0][:, None])
+    clean, _, _, slide = grid.contact_pairs(absolute_rows, absolute_columns)
+    score = np.where(clean & same_clips & (near_theta < threshold), near_theta + slide_weight * slide, np.inf)
+    best = np.argmin(score, axis=1)
+    pick = np.arange(best.size)
+    chosen_theta = near_theta[pick, best]
+    keep = np.isfinite(score[pick, best]) & (chosen_theta < threshold)
+    if not np.any(keep):
+        return None
+    return absolute_rows[pick, best][keep], absolute_columns[pick, best][keep], chosen_theta[keep].astype(np.float64)
+
+
+def transition_cost_matrix(
+    clips: Sequence[Clip],
+    *,
+    blend_window: float = DEFAULT_BLEND_WINDOW,
+    analysis_rate: float = 30.0,
+    joint_weights=None,
+    velocity_weight: float = 1.0,
+    minimum_jump: float = 0.5,
+    block: int = 192,
+) -> tuple[np.ndarray, AnalysisGrid]:
+    """The full Θ matrix over the analysis grid (float32, NaN where no transition), for small libraries.
+
+    Computed by the same blockwise engine as the complete search. Refuses
+    grids whose matrix would exceed 1 GB. Returns ``(theta (N, N), grid)``.
+    """
+    grid = analysis_grid(clips, blend_window=blend_window, analysis_rate=analysis_rate, joint_weights=joint_weights,
+                          velocity_weight=velocity_weight, minimum_jump=minimum_jump)
+    size = grid.size
+    if size * size * 4 > 1 << 30:
+        raise UsageError(f"a full Θ matrix of {size!r}² samples would exceed 1 GB; use build_motion_graph")
+    matrix = np.full((size, size), np.nan, dtype=np.float32)
+    engine = DistanceBlocks(grid, block)
+    ranges = block_ranges(size, block)
+    for first in range(len(ranges)):
+        for second in range(first, len(ranges)):
+            i0, i1 = ranges[first]
+            j0, j1 = ranges[second]
+            theta, mirrored = engine.theta_pair(i0, i1, j0, j1, halo=0)
+            matrix[i0:i1, j0:j1] = theta
+            if mirrored is not None:
+                matrix[j0:j1, i0:i1] = mirrored
+    rows, columns = np.meshgrid(np.arange(size), np.arange(size), indexing="ij")
+    matrix[~grid.valid_pairs(rows, columns)] = np.nan
+    return matrix, grid
+
+
+def transition_costs(
+    clips: Sequence[Clip],
+    pairs: Sequence[tuple[int, float, int, float]],
+    *,
+    blend_window: float = DEFAULT_BLEND_WINDOW,
+    joint_weights=None,
+    velocity_weight: float = 1.0,
+    velocity_step: float = 1.0 / 30.0,
+) -> np.ndarray:
+    """Θ for explicit transitions ``(source clip, t1 s, target clip, t2 s)``, float64, directly from the clips.
+
+    Each of the three samples is posture-compared at ``t1 + s`` and
+    ``t2 − Δt + s`` seconds; nothing is snapped to the analysis grid.
+    """
+    weights = resolve_weights(clips[0], joint_weights)
+    costs = np.zeros(len(pairs))
+    for index, (source, source_time, target, target_time) in enumerate(pairs):
+        offsets = blend_window * np.array([0.0, 0.5, 1.0])
+        features_a = posture_features(clips[source], source_time + offsets, joint_weights=weights,
+                                      velocity_weight=velocity_weight, velocity_step=velocity_step)
+        features_b = posture_features(clips[target], target_time - blend_window + offsets, joint_weights=weights,
+                                      velocity_weight=velocity_weight, velocity_step=velocity_step)
+        samples = np.arange(3)
+        costs[index] = float(np.dot(SAMPLE_WEIGHTS, feature_distance(features_a, samples, features_b, samples)))
+    return costs
