@@ -8,6 +8,7 @@ import pytest
 from click.testing import CliRunner
 
 from conftest import BVH_DIR
+from support.tools import require_tool
 from vrz_cli.cli import cli
 
 
@@ -110,6 +111,7 @@ def test_validate_reports_schema_findings(tmp_path):
 
 
 def test_validate_glb_runs_khronos_validator(tmp_path):
+    require_tool("gltf-validator")
     assert run("import-bvh", str(BVH_DIR / "35_17.bvh"), "-o", str(tmp_path), "--skin", "none", "--glb").exit_code == 0
     glb = tmp_path / "35_17" / "35_17.glb"
     assert run("validate", str(glb)).exit_code == 0
@@ -132,6 +134,7 @@ def test_hanim_skeleton_command(tmp_path):
 
 
 def test_demo_writes_and_validates(tmp_path):
+    require_tool("gltf-validator")
     result = run("demo", "-o", str(tmp_path / "demo"))
     assert result.exit_code == 0, result.stderr
     assert "glTF-Validator: 0 errors" in result.stdout
@@ -200,15 +203,162 @@ def test_permission_denied_is_usage_error(tmp_path, monkeypatch):
     assert "permission denied" in _single_error_line(result, "export-bvh")
 
 
+def _commands(group=None, prefix=()):
+    """Every command of the CLI as (words, command)."""
+    import click
+
+    group = cli if group is None else group
+    for name, command in sorted(group.commands.items()):
+        if isinstance(command, click.Group):
+            yield from _commands(command, (*prefix, name))
+        else:
+            yield (*prefix, name), command
+
+
+# Each command's options dataclasses, as (module, class); the first class holding a field wins.
+_COMMAND_OPTIONS = {
+    "import-bvh": [("vrz_cli.import_bvh", "ImportBvhOptions"), ("vrz_cli.batch", "BatchOptions")],
+    "import-character": [("vrz_cli.import_character", "ImportCharacterOptions")],
+    "export-bvh": [("vrz_cli.export_bvh", "ExportBvhOptions")],
+    "export-gltf": [("vrz_cli.export_gltf", "ExportGltfOptions")],
+    "retarget": [("vrz_cli.retarget", "RetargetOptions")],
+    "hanim skeleton": [("vrz_cli.hanim_skeleton", "HanimSkeletonOptions")],
+    "speech-sync": [("vrz_cli.speech_sync", "SpeechSyncOptions"), ("vrz_cli.speech.coarticulation", "CoarticulationOptions")],
+    "build-graph": [("vrz_cli.build_graph", "BuildGraphOptions")],
+    "synth": [("vrz_cli.synth", "SynthOptions")],
+    "graph-eval": [("vrz_cli.graph_eval", "GraphEvalOptions")],
+}
+# Flags whose value is not the field's as is: (field, CLI value -> library value).
+_FLAG_FIELDS = {
+    ("synth", "duration"): ("style_duration", float),
+    ("build-graph", "blend"): ("blend_window", float),
+    ("speech-sync", "lead_ms"): ("visual_lead_seconds", lambda value: value / 1000.0),
+    ("speech-sync", "audio_latency"): ("audio_latency_seconds", float),
+    ("speech-sync", "video_latency"): ("video_latency_seconds", float),
+    ("speech-sync", "listener_distance"): ("listener_distance_m", float),
+}
+# Commands without an options dataclass, and why their defaults are the CLI's own.
+_OWN_DEFAULTS = {
+    "hanim joints": "lists hanim.joints(loa), which takes no default LOA",
+    "validate": "no option has a default",
+    "info": "no option has a default",
+}
+
+
 def test_flag_defaults_come_from_the_options():
-    """The CLI's defaults are the library's: one place sets each."""
+    """Every command's defaults are the library's: one place sets each (None spelt "auto"/"none" on the command line)."""
     import dataclasses
+    import importlib
+    import inspect
 
-    from vrz_cli.cli import import_bvh_command
-    from vrz_cli.import_bvh import ImportBvhOptions
+    import click
 
-    defaults = {field.name: field.default for field in dataclasses.fields(ImportBvhOptions)}
-    params = {param.name: param.default for param in import_bvh_command.params}
-    for name in ("up_axis", "position_channels", "layer_format", "skin"):
-        assert name in params and name in defaults
-        assert params[name] == defaults[name], name
+    from vrz_cli.demo import run_demo
+
+    try:  # click 8.2 and later: an option without a default gives this sentinel, not None
+        from click._utils import UNSET
+    except ImportError:
+        UNSET = None
+    checked = 0
+    for words, command in _commands():
+        name = " ".join(words)
+        # get_default: the CLI reads library defaults when click first needs them (see vrz_cli.cli._Deferred).
+        context = click.Context(command)
+        if name == "demo":
+            (output,) = [param for param in command.params if param.name == "output_dir"]
+            assert str(output.get_default(context)) == inspect.signature(run_demo).parameters["output_dir"].default
+            continue
+        if name in _OWN_DEFAULTS:
+            continue
+        fields = {}
+        for module, class_name in reversed(_COMMAND_OPTIONS[name]):
+            options_class = getattr(importlib.import_module(module), class_name)
+            fields.update({field.name: field for field in dataclasses.fields(options_class)})
+        for param in command.params:
+            default = param.get_default(context)
+            if not isinstance(param, click.Option) or param.is_flag or default is None or default is UNSET:
+                continue
+            field_name, to_library = _FLAG_FIELDS.get((name, param.name), (param.name, lambda value: value))
+            assert field_name in fields, f"vrz {name} {param.opts[0]}: no options field {field_name!r} sets its default"
+            field = fields[field_name]
+            expected = field.default if field.default is not dataclasses.MISSING else field.default_factory()
+            value = to_library(default)
+            if expected is None:
+                assert value in ("auto", "none"), (name, param.name, value)
+            else:
+                assert value == expected, (name, param.name, value, expected)
+            checked += 1
+    assert checked >= 30, checked
+
+
+def test_every_choice_list_comes_from_the_library():
+    """No command types a choice list: each is a _LibraryChoice over a library constant or registry."""
+    import click
+
+    from vrz_cli.cli import _LibraryChoice
+
+    choices = 0
+    for words, command in _commands():
+        for param in command.params:
+            if isinstance(param.type, click.Choice):
+                assert isinstance(param.type, _LibraryChoice), f"vrz {' '.join(words)} {param.opts[0]}: typed-in choices"
+                assert param.type.choices, (words, param.name)
+                choices += 1
+    assert choices >= 12, choices
+
+
+def test_choice_lists_are_the_ones_the_steps_check():
+    """The lists the CLI offers are the constants the steps validate against."""
+    import click
+
+    from vrz_cli import build_graph, export_gltf, graph_eval, import_character
+    from vrz_cli.core import mannequin
+    from vrz_cli.usd import stage
+
+    offered = {(" ".join(words), param.name): tuple(param.type.choices)
+               for words, command in _commands() for param in command.params if isinstance(param.type, click.Choice)}
+    assert offered["import-character", "uv"] == import_character.UV_MODES
+    assert offered["import-character", "layer_format"] == stage.MOTION_LAYER_FORMATS
+    assert offered["export-gltf", "skin"] == export_gltf.SKIN_CHOICES
+    assert offered["build-graph", "strategy"] == build_graph.STRATEGY_CHOICES
+    assert offered["graph-eval", "unit"] == graph_eval.UNITS
+    assert set(offered["hanim skeleton", "skin"]) == {*mannequin.SKIN_MODES, "none"}
+    assert offered["hanim skeleton", "skin"] == offered["import-bvh", "skin"]
+    assert set(export_gltf.SKIN_CHOICES) == {"asset", *mannequin.SKIN_MODES, "none"}
+
+
+def test_an_engine_registered_before_the_command_line_is_offered():
+    """--engine lists the registry as it is when click first needs it, not a copy made at import."""
+    import subprocess
+    import sys
+
+    code = ("from vrz_cli.cli import main\n"
+            "from vrz_cli.speech.engines import register_engine\n"
+            "register_engine('house-voice', 'house.tts:speak')\n"
+            "main(['speech-sync', '--help'])\n")
+    completed = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert completed.returncode == 0, completed.stderr
+    assert "house-voice" in completed.stdout and "espeak" in completed.stdout
+
+
+def test_demo_replaces_only_its_own_output(tmp_path):
+    """A folder the demo did not write is refused (exit 2) and kept as it was."""
+    from vrz_cli.demo import DEMO_MARKER
+
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "thesis.txt").write_text("years of work")
+    result = run("demo", "-o", str(mine))
+    assert result.exit_code == 2
+    assert "not written by vrz demo" in _single_error_line(result, "demo")
+    assert sorted(p.name for p in mine.iterdir()) == ["thesis.txt"]
+    (tmp_path / "file").write_text("x")
+    assert run("demo", "-o", str(tmp_path / "file")).exit_code == 2
+    assert (tmp_path / "file").read_text() == "x"
+    from vrz_cli.demo import _prepare_output
+
+    earlier = tmp_path / "earlier"
+    _prepare_output(earlier)
+    (earlier / "old.glb").write_text("stale")
+    _prepare_output(earlier)
+    assert sorted(p.name for p in earlier.iterdir()) == [DEMO_MARKER]

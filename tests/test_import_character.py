@@ -24,6 +24,7 @@ from hypothesis import strategies as st
 import vrz_cli  # noqa: F401  (registers the schemas before pxr is used)
 from conftest import SHARED_DATA
 from support.gltf_tools import assert_valid_glb
+from support.tools import require_tool
 from vrz_cli.cli import cli
 from vrz_cli.errors import BadDataError, UsageError, VrzError
 from vrz_cli.export_gltf import ExportGltfOptions, export_gltf
@@ -33,10 +34,9 @@ from vrz_cli.import_character import ImportCharacterOptions, import_character
 from vrz_cli.io.gltf.character import read_character
 from vrz_cli.usd.integument import gltf_to_st_transform, read_skinned_mesh, st_to_gltf_transform
 from vrz_cli.io.gltf.meshopt import decode_meshopt_document
-from vrz_cli.core.skeleton import local_to_world_matrices, trs_matrices
+from vrz_cli.core.skeleton import decompose_matrices, local_to_world_matrices, trs_matrices
 from vrz_cli.core.skinning import apply_blend_shapes, skin_points, skinning_matrices
 from vrz_cli.io.textures import read_image
-from vrz_cli.usd.skel import decompose_matrices
 from vrz_cli.validate import validate_path
 
 GLTF_DIR = SHARED_DATA / "gltf"
@@ -191,6 +191,9 @@ def asset_state(asset_path):
     skel = UsdSkel.Skeleton(stage.GetPrimAtPath(root.AppendChild("Skeleton")))
     tokens = [str(token) for token in skel.GetJointsAttr().Get()]
     meshes = {prim.GetName(): (prim, read_skinned_mesh(prim, tokens)) for prim in stage.Traverse() if prim.IsA(UsdGeom.Mesh)}
+    # Every character imported here has meshes, and the tests compare them in
+    # loops: without this an import that lost its meshes would pass them all.
+    assert meshes, f"{asset_path}: no meshes imported"
     clips = [prim.GetName() for prim in stage.Traverse() if prim.IsA(UsdSkel.Animation)]
     return {
         "stage": stage,
@@ -613,6 +616,8 @@ def test_khr_texture_transform_round_trips(imported):
     document = read_gltf(run["glb"])
     exported = {m["name"]: m for m in document.json["materials"]}
     original = {m["name"]: m for m in read_gltf(GLTF_DIR / "vrm" / "VRMC_vrm_expressions_isBinary_Overrides.vrm").json["materials"]}
+    transformed = [name for name, material in original.items() if "extensions" in material["pbrMetallicRoughness"]["baseColorTexture"]]
+    assert transformed, "the sample has KHR_texture_transform materials to compare"
     for name, material in original.items():
         info = material["pbrMetallicRoughness"]["baseColorTexture"]
         ours = exported[name.replace(" ", "_")]["pbrMetallicRoughness"]["baseColorTexture"]
@@ -744,7 +749,7 @@ def _draco_glb() -> tuple[bytes, np.ndarray]:
 
 
 def test_draco_meshes_decode_with_dracopy(tmp_path):
-    pytest.importorskip("DracoPy")
+    require_tool("DracoPy")
     data, points = _draco_glb()
     (tmp_path / "draco.glb").write_bytes(data)
     character = read_character(tmp_path / "draco.glb")
@@ -756,7 +761,7 @@ def test_draco_meshes_decode_with_dracopy(tmp_path):
 def test_draco_without_decoder_is_a_clear_unsupported_error(tmp_path, monkeypatch):
     import builtins
 
-    pytest.importorskip("DracoPy")
+    require_tool("DracoPy")
     data, _ = _draco_glb()
     (tmp_path / "draco.glb").write_bytes(data)
     real_import = builtins.__import__

@@ -500,8 +500,9 @@ def test_ten_thousand_words_are_chunked_not_refused(reference_asset, tmp_path):
     text = " ".join(("the quick brown fox jumps over the lazy dog and then it runs home . " * 700).split())
     text_file = tmp_path / "long.txt"
     text_file.write_text(text)
-    result = run("speech-sync", reference_asset, "--text-file", text_file, "--add-face", "--fps", 10, "-o",
-                 tmp_path / "long")
+    # Above the default cap of 20,000 characters: a longer text needs --max-characters.
+    result = run("speech-sync", reference_asset, "--text-file", text_file, "--add-face", "--fps", 10,
+                 "--max-characters", 60_000, "-o", tmp_path / "long")
     assert result.exit_code == 0, result.stderr
     written = Written(tmp_path / "long")
     assert len(written.attribute("speech:text").split()) >= 10_000
@@ -619,11 +620,21 @@ def test_existing_output_needs_force(reference_asset, tmp_path):
     output.mkdir()
     (output / "keep.txt").write_text("mine")
     refused = run("speech-sync", reference_asset, "--text", "Hello.", "--add-face", "-o", output)
-    assert refused.exit_code == 2 and "--force" in single_error_line(refused)
+    assert refused.exit_code == 2 and "is not a vrz asset" in single_error_line(refused)
     assert (output / "keep.txt").read_text() == "mine"
-    forced = run("speech-sync", reference_asset, "--text", "Hello.", "--add-face", "--force", "-o", output)
+    # A folder vrz did not write is never replaced, even with --force.
+    foreign = run("speech-sync", reference_asset, "--text", "Hello.", "--add-face", "--force", "-o", output)
+    assert foreign.exit_code == 2 and "is not a vrz asset" in single_error_line(foreign)
+    assert (output / "keep.txt").read_text() == "mine"
+    (output / "keep.txt").unlink()
+    output.rmdir()
+    first = run("speech-sync", reference_asset, "--text", "Hello.", "--add-face", "-o", output)
+    assert first.exit_code == 0, first.stderr
+    refused = run("speech-sync", reference_asset, "--text", "Hello.", "--add-face", "-o", output)
+    assert refused.exit_code == 2 and "--force" in single_error_line(refused)
+    forced = run("speech-sync", reference_asset, "--text", "Goodbye.", "--add-face", "--force", "-o", output)
     assert forced.exit_code == 0, forced.stderr
-    assert not (output / "keep.txt").exists() and (output / "taken.usda").is_file()
+    assert (output / "taken.usda").is_file() and "Goodbye" in (output / "speech.usda").read_text()
     inside = run("speech-sync", reference_asset, "--text", "Hello.", "--add-face", "-o", reference_asset / "sub")
     assert inside.exit_code == 2
     single_error_line(inside)

@@ -101,6 +101,7 @@ def test_navigation_with_a_heading(walk_graph, tmp_path):
     (("--pose", "clip_16_99:3"), "no clip"),
     (("--pose", "clip_16_23:99999"), "outside clip"),
     (("--style", "run"), "no edges labelled"),
+    (("--style", "walk", "--duration", "1e9"), "at most 20,000,000 are allowed"),
     (("--navigate", "1,1", "--from", "100000"), "not a node"),
     (("--navigate", "1,1", "--name", "clip_16_23"), "already"),
 ])

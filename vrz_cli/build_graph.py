@@ -28,7 +28,9 @@ from vrz_cli.core.names import unique_names
 from vrz_cli.errors import BadDataError, UsageError
 from vrz_cli.graph import DEFAULT_BLEND_WINDOW, DEFAULT_THRESHOLD, PruneReport, build_motion_graph
 from vrz_cli.graph.features import hanim_joint_weights
+from vrz_cli.graph.strategies import STRATEGIES
 from vrz_cli.usd.graph_prim import (
+    check_graph_output,
     SkeletonInfo,
     asset_clips,
     clip_from_prim,
@@ -36,11 +38,14 @@ from vrz_cli.usd.graph_prim import (
     write_graph_library,
     write_graph_prim,
 )
-from vrz_cli.usd.stage import Asset, StageSettings, check_new_output, motion_layer_format
+from vrz_cli.usd.stage import Asset, StageSettings, motion_layer_format
 
 logger = logging.getLogger(__name__)
 
-__all__ = ["BuildGraphOptions", "BuildGraphResult", "build_graph", "strategies_for", "check_graph_output"]
+__all__ = ["STRATEGY_CHOICES", "BuildGraphOptions", "BuildGraphResult", "build_graph", "strategies_for"]
+
+# The strategy a graph is built with; SC (each clip's end back to its start) is added by ``cycle``.
+STRATEGY_CHOICES = tuple(name for name in STRATEGIES if name != "SC")
 
 
 @dataclass(frozen=True)
@@ -106,17 +111,10 @@ class BuildGraphResult:
 def strategies_for(strategy: str, cycle: bool) -> tuple[str, ...]:
     """The strategies of ``build-graph``: ``strategy`` (S0, SR or SD), then SC with ``cycle``."""
     name = str(strategy).upper()
-    if name not in ("S0", "SR", "SD"):
-        raise UsageError(f"strategy must be S0, SR or SD, got {strategy!r}", parameters=("strategy",))
+    if name not in STRATEGY_CHOICES:
+        raise UsageError(f"strategy must be {', '.join(STRATEGY_CHOICES[:-1])} or {STRATEGY_CHOICES[-1]}, got {strategy!r}",
+                         parameters=("strategy",))
     return (name, "SC") if cycle else (name,)
-
-
-def check_graph_output(output: Path, force: bool, inputs: Sequence[Path]) -> None:
-    """Refuse an output that :func:`vrz_cli.usd.stage.check_new_output` refuses, or that is one of the input assets."""
-    check_new_output(output, force)
-    resolved = output.resolve()
-    if any(resolved == Path(path).resolve() or resolved == Asset.resolve_root(path).parent.resolve() for path in inputs):
-        raise UsageError("the output must be a new folder, not an input asset", where=output)
 
 
 def _label_for(names: Sequence[str], labels: Sequence[tuple[str, str]], used: set[int]) -> str | None:

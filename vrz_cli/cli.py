@@ -16,6 +16,7 @@ existing output or a permission error), 3 an internal error;
 from __future__ import annotations
 
 import dataclasses
+import importlib
 import json
 import logging
 import re
@@ -24,17 +25,32 @@ from pathlib import Path
 
 import click
 
-from vrz_cli import __version__, hanim
-from vrz_cli.core.mannequin import SKIN_MODES
-from vrz_cli.core.units import UNITS
+# Only light modules at import time: ``vrz --help`` and every command pay for
+# what is imported here. The step modules (and numpy, and the optional
+# dependencies behind them) load in the command that runs; choice lists and
+# defaults that live in them are read through _library() when click first
+# needs them (that command's run or its --help). tests/test_startup.py checks.
+from vrz_cli import __version__
 from vrz_cli.errors import EXIT_INTERNAL, EXIT_INTERRUPTED, EXIT_USAGE, VrzError
-from vrz_cli.export_bvh import UNIT_CHOICES, ExportBvhOptions
-from vrz_cli.import_bvh import POSITION_CHANNELS, UP_AXES, ImportBvhOptions
-from vrz_cli.usd.stage import MOTION_LAYER_FORMATS
-from vrz_cli.speech.engines import available_engines
 
 
 _NO_ARGS_HELP = getattr(click.exceptions, "NoArgsIsHelpError", ())
+
+
+class _FiniteRange(click.FloatRange):
+    """A float range that also refuses nan and ±inf (a bad value is a usage error, exit 2)."""
+
+    def convert(self, value, param, ctx):
+        import math
+
+        number = super().convert(value, param, ctx)
+        if not math.isfinite(number):
+            self.fail(f"{value!r} is not a finite number", param, ctx)
+        return number
+
+
+POSITIVE = _FiniteRange(min=0.0, min_open=True)
+FINITE = _FiniteRange()
 
 
 class _State:
@@ -90,37 +106,112 @@ def _default(options_class, name: str):
     raise KeyError(f"{options_class.__name__} has no field {name!r}")
 
 
+class _Deferred:
+    """A value computed from a library module when click first asks for it (once)."""
+
+    def __init__(self, module: str, compute) -> None:
+        self._module = module
+        self._compute = compute
+        self._value = self
+
+    def value(self):
+        if self._value is self:
+            self._value = self._compute(importlib.import_module(self._module))
+        return self._value
+
+
+class _LibraryChoice(click.Choice):
+    """A ``click.Choice`` whose list comes from a library module, imported when the list is first needed."""
+
+    def __init__(self, module: str, compute, case_sensitive: bool = True) -> None:  # noqa: super() would read the list
+        self._deferred = _Deferred(module, lambda loaded: tuple(compute(loaded)))
+        self.case_sensitive = case_sensitive
+
+    @property
+    def choices(self) -> tuple:
+        return self._deferred.value()
+
+
+class _Option(click.Option):
+    """A ``click.Option`` whose default may be a :class:`_Deferred` (resolved for help and for the run alike)."""
+
+    def get_default(self, ctx, call: bool = True):
+        value = super().get_default(ctx, call=call)
+        return value.value() if isinstance(value, _Deferred) else value
+
+
+def _parameter_default(function, name: str):
+    """The default of parameter ``name`` of a library function (for steps whose options are keyword arguments)."""
+    import inspect
+
+    return inspect.signature(function).parameters[name].default
+
+
+def _options_default(module: str, options_class: str, name: str, none_as=None) -> _Deferred:
+    """The default of ``module.options_class.name`` (None shown as ``none_as``), read when first needed."""
+    def compute(loaded):
+        value = _default(getattr(loaded, options_class), name)
+        return none_as if value is None and none_as is not None else value
+
+    return _Deferred(module, compute)
+
+
+def _coarticulation_default(name: str, scale: float = 1.0) -> _Deferred:
+    """The default of ``CoarticulationOptions.name`` times ``scale`` (seconds shown as milliseconds: 1000)."""
+    return _Deferred("vrz_cli.speech.coarticulation",
+                     lambda module: _default(module.CoarticulationOptions, name) * scale)
+
+
+def _preset_choices() -> _LibraryChoice:
+    return _LibraryChoice("vrz_cli.hanim.presets", lambda presets: ["auto", *presets.preset_names()])
+
+
+def _mannequin_skin_choices() -> _LibraryChoice:
+    """The mannequin's skinning modes, the default one first (as --help has always listed it), then "none" (no mannequin)."""
+    return _LibraryChoice("vrz_cli.core.mannequin", lambda mannequin: [
+        *sorted(mannequin.SKIN_MODES, key=lambda mode: mode != mannequin.DEFAULT_SKIN_MODE), "none"])
+
+
 # -- import-bvh ------------------------------------------------------------
 @cli.command("import-bvh")
 @click.argument("inputs", nargs=-1, required=True, type=click.Path(exists=True, path_type=Path))
 @click.option("-o", "--output", "output_dir", type=click.Path(path_type=Path), help="Output folder (one asset per file).")
 @click.option("--into", "into_asset", type=click.Path(exists=True, path_type=Path), help="Add the clips to this existing asset.")
-@click.option("--units", type=click.Choice(["auto", *UNITS]), default=_default(ImportBvhOptions, "units") or "auto",
-              show_default=True)
-@click.option("--scale", type=float, help="Metres per file unit (overrides --units).")
-@click.option("--up-axis", type=click.Choice(UP_AXES), default=_default(ImportBvhOptions, "up_axis"), show_default=True)
-@click.option("--position-channels", type=click.Choice(POSITION_CHANNELS), default=_default(ImportBvhOptions, "position_channels"),
+@click.option("--units", cls=_Option, type=_LibraryChoice("vrz_cli.core.units", lambda units: ["auto", *units.UNITS]),
+              default=_options_default("vrz_cli.import_bvh", "ImportBvhOptions", "units", "auto"), show_default=True)
+@click.option("--scale", type=POSITIVE, help="Metres per file unit (overrides --units).")
+@click.option("--up-axis", cls=_Option, type=_LibraryChoice("vrz_cli.import_bvh", lambda step: step.UP_AXES),
+              default=_options_default("vrz_cli.import_bvh", "ImportBvhOptions", "up_axis"), show_default=True)
+@click.option("--position-channels", cls=_Option, type=_LibraryChoice("vrz_cli.import_bvh", lambda step: step.POSITION_CHANNELS),
+              default=_options_default("vrz_cli.import_bvh", "ImportBvhOptions", "position_channels"),
               show_default=True, help="Whether position channels replace the OFFSET (real data) or add to it.")
 @click.option("--lenient", is_flag=True, help="Truncate to the complete frames instead of failing on a frame count mismatch.")
-@click.option("--format", "layer_format", type=click.Choice(MOTION_LAYER_FORMATS), default=_default(ImportBvhOptions, "layer_format"),
+@click.option("--format", "layer_format", cls=_Option,
+              type=_LibraryChoice("vrz_cli.usd.stage", lambda stage: stage.MOTION_LAYER_FORMATS),
+              default=_options_default("vrz_cli.import_bvh", "ImportBvhOptions", "layer_format"),
               show_default=True, help="Motion layer format; auto uses crate for large clips.")
-@click.option("--convention", type=click.Choice(["auto", *hanim.preset_names()]),
-              default="auto", show_default=True, help="Joint naming preset for H-Anim names.")
+@click.option("--convention", cls=_Option, type=_preset_choices(),
+              default=_options_default("vrz_cli.import_bvh", "ImportBvhOptions", "convention", "auto"),
+              show_default=True, help="Joint naming preset for H-Anim names.")
 @click.option("--map", "mapping_file", type=click.Path(exists=True, dir_okay=False), help="TOML joint mapping file.")
-# The default mode first in --help, as before the list came from the library.
-@click.option("--skin", type=click.Choice([*sorted(SKIN_MODES, key=("smooth", "rigid", "stitched").index), "none"]),
-              default=_default(ImportBvhOptions, "skin") or "none", show_default=True, help="Generated mannequin skinning mode.")
+@click.option("--skin", cls=_Option, type=_mannequin_skin_choices(),
+              default=_options_default("vrz_cli.import_bvh", "ImportBvhOptions", "skin", "none"), show_default=True, help="Generated mannequin skinning mode.")
 @click.option("--glb", is_flag=True, help="Also export a GLB beside each asset.")
-@click.option("--jobs", "-j", type=click.IntRange(min=1), default=1, show_default=True, help="Parallel processes for batches.")
+@click.option("--validate/--no-validate", default=None,
+              help="With --glb: require (or skip) the glTF-Validator check; default: check when it is installed.")
+# BatchOptions.jobs, typed here because reading it would load the batch runner for every import-bvh
+# (and its --help); tests/test_cli.py checks the two agree.
+@click.option("--jobs", "-j", type=click.IntRange(min=1), default=1, show_default=True,
+              help="Parallel processes for batches (at most the CPUs and the files).")
 @click.option("--scheduler", help="Dask distributed scheduler address (tcp://HOST:PORT) to run the batch on.")
 @click.option("--manifest", type=click.Path(path_type=Path), help="JSON-lines manifest (default OUTPUT/manifest.jsonl).")
 @click.option("--force", is_flag=True, help="Replace existing outputs instead of skipping them.")
 def import_bvh_command(inputs, output_dir, into_asset, units, scale, up_axis, position_channels, lenient, layer_format,
-                       convention, mapping_file, skin, glb, jobs, scheduler, manifest, force) -> None:
+                       convention, mapping_file, skin, glb, validate, jobs, scheduler, manifest, force) -> None:
     """Import BVH files (or folders of them) as layered USD humanoid assets."""
     from vrz_cli.batch import BatchOptions, run_batch
     from vrz_cli.errors import UsageError
-    from vrz_cli.import_bvh import add_bvh_clip
+    from vrz_cli.import_bvh import ImportBvhOptions, add_bvh_clip
 
     options = ImportBvhOptions(
         units=None if units == "auto" else units,
@@ -143,7 +234,7 @@ def import_bvh_command(inputs, output_dir, into_asset, units, scale, up_axis, po
     if output_dir is None:
         raise UsageError("missing -o/--output")
     batch = BatchOptions(import_options=options, jobs=jobs, scheduler=scheduler, glb=glb, force=force,
-                         manifest=manifest)
+                         manifest=manifest, validate=validate)
     summary = run_batch(list(inputs), output_dir, batch, progress=_progress_factory())
     _echo_lines(summary.summary_lines(force_hint="--force"))
     if summary.failed:
@@ -195,19 +286,28 @@ def _lod_ratios(text: str | None) -> tuple[float, ...]:
 @cli.command("import-character")
 @click.argument("input_path", metavar="FILE", type=click.Path(exists=True, dir_okay=False, path_type=Path))
 @click.option("-o", "--output", required=True, type=click.Path(path_type=Path), help="Asset folder to write.")
-@click.option("--convention", type=click.Choice(["auto", *hanim.preset_names()]),
-              default="auto", show_default=True, help="Joint naming preset for H-Anim names (VRM files use their humanoid map).")
+@click.option("--convention", cls=_Option, type=_preset_choices(),
+              default=_options_default("vrz_cli.import_character", "ImportCharacterOptions", "convention", "auto"),
+              show_default=True, help="Joint naming preset for H-Anim names (VRM files use their humanoid map).")
 @click.option("--map", "mapping_file", type=click.Path(exists=True, dir_okay=False), help="TOML joint mapping file.")
 @click.option("--max-texture", type=click.IntRange(min=1), help="Downscale textures larger than this many pixels.")
 @click.option("--lod", "lod", metavar="RATIOS", help="Levels of detail as triangle ratios, e.g. 0.5,0.2.")
-@click.option("--uv", type=click.Choice(["keep", "auto"]), default="keep", show_default=True,
+@click.option("--uv", cls=_Option, type=_LibraryChoice("vrz_cli.import_character", lambda step: step.UV_MODES),
+              default=_options_default("vrz_cli.import_character", "ImportCharacterOptions", "uv"), show_default=True,
               help="auto: xatlas UVs for meshes that have none.")
-@click.option("--fps", "frames_per_second", type=float, help="Time-code grid for the clips (default: the keyframes' rate).")
-@click.option("--format", "layer_format", type=click.Choice(["auto", "usda", "usdc"]), default="auto", show_default=True,
-              help="Motion layer format; auto uses crate for long clips.")
+@click.option("--fps", "frames_per_second", type=POSITIVE, help="Time-code grid for the clips (default: the keyframes' rate).")
+@click.option("--format", "layer_format", cls=_Option,
+              type=_LibraryChoice("vrz_cli.usd.stage", lambda stage: stage.MOTION_LAYER_FORMATS),
+              default=_options_default("vrz_cli.import_character", "ImportCharacterOptions", "layer_format"),
+              show_default=True, help="Motion layer format; auto uses crate for long clips.")
 @click.option("--force", is_flag=True, help="Replace an existing asset.")
+@click.option("--allow-outside", "allow_outside", multiple=True, metavar="PATH",
+              type=click.Path(exists=True, file_okay=False, path_type=Path),
+              help="Also read buffer and image files from this folder (repeatable); by default only the file's own folder.")
+@click.option("--max-image-pixels", type=click.IntRange(min=1),
+              help="Refuse images of more pixels (width × height) than this  [default: 67108864 = 8192 × 8192].")
 def import_character_command(input_path, output, convention, mapping_file, max_texture, lod, uv, frames_per_second,
-                             layer_format, force) -> None:
+                             layer_format, force, allow_outside, max_image_pixels) -> None:
     """Import a glTF/GLB/VRM character (skin, meshes, materials, morph targets, clips) as a layered asset."""
     from vrz_cli.import_character import ImportCharacterOptions, import_character
 
@@ -220,6 +320,8 @@ def import_character_command(input_path, output, convention, mapping_file, max_t
         frames_per_second=frames_per_second,
         layer_format=layer_format,
         force=force,
+        allow_outside=tuple(allow_outside),
+        **({"max_image_pixels": max_image_pixels} if max_image_pixels is not None else {}),
     )
     result = import_character(input_path, output, options)
     for line in result.summary_lines():
@@ -231,10 +333,11 @@ def import_character_command(input_path, output, convention, mapping_file, max_t
 @click.argument("asset", type=click.Path(exists=True, path_type=Path))
 @click.option("--clip", help="Clip (SkelAnimation) name; default: the bound one.")
 @click.option("-o", "--output", required=True, type=click.Path(dir_okay=False, path_type=Path))
-@click.option("--units", type=click.Choice(UNIT_CHOICES), default=_default(ExportBvhOptions, "units"), show_default=True)
+@click.option("--units", cls=_Option, type=_LibraryChoice("vrz_cli.export_bvh", lambda step: step.UNIT_CHOICES),
+              default=_options_default("vrz_cli.export_bvh", "ExportBvhOptions", "units"), show_default=True)
 def export_bvh_command(asset, clip, output, units) -> None:
     """Write a clip of an asset back to BVH."""
-    from vrz_cli.export_bvh import export_bvh
+    from vrz_cli.export_bvh import ExportBvhOptions, export_bvh
 
     _echo_lines(export_bvh(asset, output, ExportBvhOptions(clip=clip, units=units)).summary_lines())
 
@@ -245,9 +348,11 @@ def export_bvh_command(asset, clip, output, units) -> None:
 @click.option("-o", "--output", required=True, type=click.Path(dir_okay=False, path_type=Path))
 @click.option("--clip", help="Export only this clip.")
 @click.option("--all-clips", is_flag=True, help="Export every clip (the default when --clip is not given).")
-@click.option("--skin", type=click.Choice(["asset", "smooth", "rigid", "stitched", "none"]), default="asset", show_default=True,
+@click.option("--skin", cls=_Option, type=_LibraryChoice("vrz_cli.export_gltf", lambda step: step.SKIN_CHOICES),
+              default=_options_default("vrz_cli.export_gltf", "ExportGltfOptions", "skin"), show_default=True,
               help="Mesh: the asset's integument, a generated mannequin, or none.")
-@click.option("--validate/--no-validate", default=True, show_default=True, help="Run the Khronos glTF-Validator on the result.")
+@click.option("--validate/--no-validate", default=None,
+              help="Require (or skip) the Khronos glTF-Validator check; default: check when Node and the validator are installed.")
 def export_gltf_command(asset, output, clip, all_clips, skin, validate) -> None:
     """Export an asset as a binary glTF 2.0 (GLB) with skin and animations."""
     from vrz_cli.errors import UsageError
@@ -257,7 +362,8 @@ def export_gltf_command(asset, output, clip, all_clips, skin, validate) -> None:
         raise UsageError("give --clip or --all-clips, not both")
     result = export_gltf(asset, output, ExportGltfOptions(clip=clip, skin=skin, validate=validate))
     click.echo(f"{output}: {result.joints} joints, {result.vertices} vertices, {result.animations} animations"
-               + (f", validator: {result.validator_errors} errors, {result.validator_warnings} warnings" if validate else ""))
+               + (f", validator: {result.validator_errors} errors, {result.validator_warnings} warnings"
+                  if result.validator_errors is not None else ""))
     for lod_file in result.lod_files:
         click.echo(f"{lod_file.path}: LOD {lod_file.variant}, {lod_file.vertices} vertices, {lod_file.triangles} triangles")
 
@@ -269,7 +375,7 @@ def export_gltf_command(asset, output, clip, all_clips, skin, validate) -> None:
 @click.option("--map", "mapping_file", type=click.Path(exists=True, dir_okay=False), help="TOML [joints] target = \"source\" pairs.")
 @click.option("--clip", help="Source clip name (default: the bound clip).")
 @click.option("--all-clips", is_flag=True, help="Retarget every clip of the source.")
-@click.option("--ground-height", type=float, help="Source ground height in metres (default: lowest foot in the first frames).")
+@click.option("--ground-height", type=FINITE, help="Source ground height in metres (default: lowest foot in the first frames).")
 @click.option("--no-cleanup", is_flag=True, help="Skip footskate cleanup.")
 @click.option("--report", is_flag=True, help="Print the measurements and write OUT/retarget-report.json.")
 @click.option("-o", "--output", required=True, type=click.Path(path_type=Path))
@@ -291,11 +397,16 @@ def retarget_command(source, target, mapping_file, clip, all_clips, ground_heigh
 @cli.command("validate")
 @click.argument("paths", nargs=-1, required=True, type=click.Path(exists=True, path_type=Path))
 @click.option("--json", "as_json", is_flag=True, help="Findings as JSON.")
-def validate_command(paths, as_json) -> None:
+@click.option("--allow-outside", "allow_outside", multiple=True, metavar="PATH",
+              type=click.Path(exists=True, file_okay=False, path_type=Path),
+              help="Also let glTF buffer and image URIs point into this folder (repeatable).")
+def validate_command(paths, as_json, allow_outside) -> None:
     """Validate assets, USD files and glTF/GLB files; exit 1 on errors."""
     from vrz_cli.validate import validate
 
-    result = validate(paths)
+    result = validate(paths, allow_outside=allow_outside)
+    for line in result.error_lines():  # paths that could not be opened: one line each, the rest still checked
+        click.echo(f"vrz validate: error: {line}", err=True)
     if as_json:
         _echo_json([finding.to_dict() for finding in result.findings])
     else:
@@ -307,17 +418,31 @@ def validate_command(paths, as_json) -> None:
 
 # -- info ----------------------------------------------------------------------
 @cli.command("info")
-@click.argument("asset", type=click.Path(exists=True, path_type=Path))
-@click.option("--json", "as_json", is_flag=True, help="Machine-readable summary.")
-def info_command(asset, as_json) -> None:
-    """Summarise an asset: layers, joints, clips, blend shapes, sites, muscles."""
-    from vrz_cli.info import info
+@click.argument("assets", nargs=-1, required=True, type=click.Path(exists=True, path_type=Path))
+@click.option("--json", "as_json", is_flag=True, help="Machine-readable summary (a list for several assets).")
+def info_command(assets, as_json) -> None:
+    """Summarise assets: layers, joints, clips, blend shapes, sites, muscles.
 
-    result = info(asset)
+    An asset that cannot be read is one error line; the others are still shown,
+    and the exit code is the largest of the failures'.
+    """
+    from vrz_cli.info import info_each
+
+    results = info_each(assets)
+    if len(results) == 1 and isinstance(results[0], VrzError):
+        raise results[0]
+    summaries = [result.summary for result in results if not isinstance(result, VrzError)]
+    for result in results:
+        if isinstance(result, VrzError):
+            click.echo(f"vrz info: error: {cli_message(result, ['info'])}", err=True)
     if as_json:
-        _echo_json(result.summary)
+        _echo_json(summaries[0] if len(assets) == 1 else summaries)
     else:
-        _echo_lines(result.summary_lines())
+        texts = ["\n".join(result.summary_lines()) for result in results if not isinstance(result, VrzError)]
+        click.echo("\n\n".join(texts))
+    failures = [result.exit_code for result in results if isinstance(result, VrzError)]
+    if failures:
+        sys.exit(max(failures))
 
 
 # -- hanim -----------------------------------------------------------------------
@@ -327,9 +452,12 @@ def hanim_group() -> None:
 
 
 @hanim_group.command("skeleton")
-@click.option("--loa", type=click.IntRange(0, 4), default=1, show_default=True, help="Level of articulation.")
+@click.option("--loa", cls=_Option, type=click.IntRange(0, 4),
+              default=_options_default("vrz_cli.hanim_skeleton", "HanimSkeletonOptions", "loa"), show_default=True,
+              help="Level of articulation.")
 @click.option("-o", "--output", required=True, type=click.Path(path_type=Path), help="Asset folder to write.")
-@click.option("--skin", type=click.Choice(["smooth", "rigid", "stitched", "none"]), default="smooth", show_default=True)
+@click.option("--skin", cls=_Option, type=_mannequin_skin_choices(),
+              default=_options_default("vrz_cli.hanim_skeleton", "HanimSkeletonOptions", "skin", "none"), show_default=True)
 @click.option("--force", is_flag=True)
 def hanim_skeleton_command(loa, output, skin, force) -> None:
     """Write an H-Anim reference skeleton (standard pose, adult proportions)."""
@@ -344,6 +472,8 @@ def hanim_skeleton_command(loa, output, skin, force) -> None:
 @click.option("--loa", type=click.IntRange(0, 4), default=1, show_default=True)
 def hanim_joints_command(loa) -> None:
     """List the joints of an LOA as joint : segment : parent."""
+    from vrz_cli import hanim
+
     for joint in hanim.joints(loa):
         click.echo(f"{joint.name} : {joint.segment} : {joint.parent or '-'}")
 
@@ -353,32 +483,43 @@ def hanim_joints_command(loa) -> None:
 @click.argument("asset", type=click.Path(exists=True, path_type=Path))
 @click.option("--text", help="What the character says.")
 @click.option("--text-file", type=click.Path(exists=True, dir_okay=False, path_type=Path), help="UTF-8 file with the text.")
-@click.option("--engine", type=click.Choice(available_engines()), default="espeak", show_default=True,
+# The engine list is read when first needed, so engines registered before then are offered too.
+@click.option("--engine", cls=_Option, type=_LibraryChoice("vrz_cli.speech.engines", lambda engines: engines.available_engines()),
+              default=_options_default("vrz_cli.speech_sync", "SpeechSyncOptions", "engine"), show_default=True,
               help="eSpeak NG in process, Festival's warm server, or a cold Festival per sentence.")
 @click.option("--voice", help="Engine voice (default: US English).")
 @click.option("--emotion", help="Blend an emotion in: happy, sad, angry, surprised or relaxed.")
 @click.option("--audio", type=click.Path(dir_okay=False, path_type=Path), help="Align this WAV recording of the text instead of synthesising.")
 @click.option("--add-face", is_flag=True, help="Generate a parametric head with viseme blend shapes on the head joint.")
+# speech-sync's library checks these values itself (UsageError, exit 2) with messages naming them.
 @click.option("--fps", type=float, help="Weight samples per second (default: the asset's frame rate).")
-@click.option("--lead-ms", type=float, default=20.0, show_default=True, help="Visual lead over the audio, 0-40 ms.")
-@click.option("--audio-latency", type=float, default=0.0, show_default=True, help="Audio device/network latency, seconds.")
-@click.option("--video-latency", type=float, default=0.0, show_default=True, help="Video device/network latency, seconds.")
-@click.option("--listener-distance", type=float, default=0.0, show_default=True, help="Listener distance, metres (343 m/s).")
+@click.option("--lead-ms", cls=_Option, type=float, default=_coarticulation_default("visual_lead_seconds", 1000.0),
+              show_default=True, help="Visual lead over the audio, 0-40 ms.")
+@click.option("--audio-latency", cls=_Option, type=float, default=_coarticulation_default("audio_latency_seconds"),
+              show_default=True, help="Audio device/network latency, seconds.")
+@click.option("--video-latency", cls=_Option, type=float, default=_coarticulation_default("video_latency_seconds"),
+              show_default=True, help="Video device/network latency, seconds.")
+@click.option("--listener-distance", cls=_Option, type=float, default=_coarticulation_default("listener_distance_m"),
+              show_default=True, help="Listener distance, metres (343 m/s).")
 @click.option("-o", "--output", required=True, type=click.Path(path_type=Path), help="Output asset folder (the asset itself: in place).")
+@click.option("--max-characters", cls=_Option, type=click.IntRange(min=1),
+              default=_options_default("vrz_cli.speech_sync", "SpeechSyncOptions", "max_characters"), show_default=True,
+              help="Longest text spoken in one run (about 1,000 characters a minute).")
 @click.option("--force", is_flag=True, help="Replace an existing output folder.")
 def speech_sync_command(asset, text, text_file, engine, voice, emotion, audio, add_face, fps, lead_ms, audio_latency,
-                        video_latency, listener_distance, output, force) -> None:
+                        video_latency, listener_distance, output, max_characters, force) -> None:
     """Make an asset speak: audio, phones and lip-sync blend-shape weights in its speech layer."""
-    from vrz_cli.speech.coarticulation import CoarticulationOptions
+    from vrz_cli.speech.coarticulation import MAX_VISUAL_LEAD_SECONDS, CoarticulationOptions
     from vrz_cli.errors import UsageError
     from vrz_cli.speech_sync import SpeechSyncOptions, read_text_file, speech_sync
 
     if (text is None) == (text_file is None):
         raise UsageError("give --text or --text-file (one of them)")
-    if not 0.0 <= lead_ms <= 40.0:
-        raise UsageError(f"--lead-ms must be between 0 and 40, got {lead_ms!r}")
+    if not 0.0 <= lead_ms <= MAX_VISUAL_LEAD_SECONDS * 1000.0:
+        raise UsageError(f"--lead-ms must be between 0 and {MAX_VISUAL_LEAD_SECONDS * 1000.0:g}, got {lead_ms!r}")
     options = SpeechSyncOptions(
-        text=text if text is not None else read_text_file(text_file),
+        text=text if text is not None else read_text_file(text_file, max_characters),
+        max_characters=max_characters,
         engine=engine,
         voice=voice,
         audio=audio,
@@ -402,21 +543,30 @@ def speech_sync_command(asset, text, text_file, engine, voice, emotion, audio, a
 def _seconds(text: str) -> float:
     from vrz_cli.errors import UsageError
 
+    import math
+
     try:
-        return float(str(text).strip().removesuffix("s"))
+        seconds = float(str(text).strip().removesuffix("s"))
     except ValueError:
-        raise UsageError(f"expected seconds such as 0.3 or 0.3s, got {text!r}") from None
+        seconds = math.nan
+    if not (math.isfinite(seconds) and seconds >= 0.0):
+        raise UsageError(f"expected seconds such as 0.3 or 0.3s, got {text!r}")
+    return seconds
 
 
 @cli.command("build-graph")
 @click.argument("assets", nargs=-1, required=True, type=click.Path(exists=True, path_type=Path))
-@click.option("--strategy", type=click.Choice(["S0", "SR", "SD"], case_sensitive=False), default="S0", show_default=True,
+@click.option("--strategy", cls=_Option, type=_LibraryChoice("vrz_cli.build_graph", lambda step: step.STRATEGY_CHOICES, case_sensitive=False),
+              default=_options_default("vrz_cli.build_graph", "BuildGraphOptions", "strategy"), show_default=True,
               help="S0 complete search, SR random pairs, SD direction classes.")
 @click.option("--cycle", is_flag=True, help="Add SC: each clip's end back to its beginning.")
 @click.option("--edges", "max_edges", type=click.IntRange(min=1), help="Transition budget of SR (default 1000).")
-@click.option("--threshold", type=float, help="θ_max for the transition cost (default 0.45).")
-@click.option("--blend", default="0.3", show_default=True, help="Blend window Δt, seconds.")
-@click.option("--seed", type=int, default=0, show_default=True, help="Seed of SR and SD.")
+@click.option("--threshold", type=POSITIVE, help="θ_max for the transition cost (default 0.45).")
+# --blend is text (0.3 or 0.3s, see _seconds); its default is the library's number written out.
+@click.option("--blend", cls=_Option, show_default=True, help="Blend window Δt, seconds.",
+              default=_Deferred("vrz_cli.build_graph", lambda step: str(_default(step.BuildGraphOptions, "blend_window"))))
+@click.option("--seed", cls=_Option, type=int, default=_options_default("vrz_cli.build_graph", "BuildGraphOptions", "seed"),
+              show_default=True, help="Seed of SR and SD.")
 @click.option("--label", "labels", multiple=True, metavar="CLIP=LABEL",
               help="Style label for clips or assets matching CLIP (shell pattern); repeatable. Default: the clip name.")
 @click.option("-o", "--output", required=True, type=click.Path(path_type=Path), help="The new graph asset folder.")
@@ -446,11 +596,15 @@ def build_graph_command(assets, strategy, cycle, max_edges, threshold, blend, se
 @click.option("--pose", metavar="CLIP:FRAME", help="Reach a posture like FRAME of CLIP (name or index).")
 @click.option("--style", metavar="LABEL", help="Reach edges labelled LABEL and stay on them for --duration.")
 @click.option("--from", "start", metavar="NODE|CLIP:FRAME", help="Start node (default 0).")
-@click.option("--xi", type=click.FloatRange(0.0, 1.0), default=0.8, show_default=True, help="Weight of position against heading.")
-@click.option("--tolerance", type=click.FloatRange(min=0.0, min_open=True), default=0.3, show_default=True,
-              help="Goal radius, metres.")
-@click.option("--duration", type=float, default=2.0, show_default=True, help="Seconds of the style to reach.")
-@click.option("--name", default="synth", show_default=True, help="Name of the new clip.")
+@click.option("--xi", cls=_Option, type=_FiniteRange(0.0, 1.0), default=_options_default("vrz_cli.synth", "SynthOptions", "xi"),
+              show_default=True, help="Weight of position against heading.")
+@click.option("--tolerance", cls=_Option, type=POSITIVE, default=_options_default("vrz_cli.synth", "SynthOptions", "tolerance"),
+              show_default=True, help="Goal radius, metres.")
+@click.option("--duration", cls=_Option, type=POSITIVE,
+              default=_options_default("vrz_cli.synth", "SynthOptions", "style_duration"), show_default=True,
+              help="Seconds of the style to reach.")
+@click.option("--name", cls=_Option, default=_options_default("vrz_cli.synth", "SynthOptions", "name"), show_default=True,
+              help="Name of the new clip.")
 @click.option("-o", "--output", required=True, type=click.Path(path_type=Path), help="Output asset folder.")
 @click.option("--force", is_flag=True, help="Replace an existing output folder.")
 def synth_command(graph_asset, navigate, pose, style, start, xi, tolerance, duration, name, output, force) -> None:
@@ -479,13 +633,23 @@ def synth_command(graph_asset, navigate, pose, style, start, xi, tolerance, dura
 
 @cli.command("graph-eval")
 @click.argument("graph_assets", nargs=-1, required=True, type=click.Path(exists=True, path_type=Path))
-@click.option("--extent", type=float, default=20.0, show_default=True, help="Side of the square of goals.")
-@click.option("--resolution", type=click.IntRange(min=2), default=9, show_default=True, help="Goals per side.")
-@click.option("--tolerance", type=float, default=0.1, show_default=True, help="Goal radius.")
-@click.option("--target", "target_error", type=float, default=0.1, show_default=True, help="Mean error the size table looks for.")
-@click.option("--unit", type=click.Choice(["m", "height"]), default="m", show_default=True,
+@click.option("--extent", cls=_Option, type=POSITIVE, default=_options_default("vrz_cli.graph_eval", "GraphEvalOptions", "extent"),
+              show_default=True, help="Side of the square of goals.")
+@click.option("--resolution", cls=_Option, type=click.IntRange(min=2),
+              default=_options_default("vrz_cli.graph_eval", "GraphEvalOptions", "resolution"), show_default=True,
+              help="Goals per side.")
+@click.option("--tolerance", cls=_Option, type=POSITIVE,
+              default=_options_default("vrz_cli.graph_eval", "GraphEvalOptions", "tolerance"), show_default=True,
+              help="Goal radius.")
+@click.option("--target", "target_error", cls=_Option, type=POSITIVE,
+              default=_options_default("vrz_cli.graph_eval", "GraphEvalOptions", "target_error"), show_default=True,
+              help="Mean error the size table looks for.")
+@click.option("--unit", cls=_Option, type=_LibraryChoice("vrz_cli.graph_eval", lambda step: step.UNITS),
+              default=_options_default("vrz_cli.graph_eval", "GraphEvalOptions", "unit"), show_default=True,
               help="Unit of extent, tolerance, target and errors: metres or skeleton heights.")
-@click.option("--sweep", type=click.IntRange(1, 5), default=5, show_default=True, help="Graph sizes per strategy.")
+@click.option("--sweep", cls=_Option, type=click.IntRange(1, 5),
+              default=_options_default("vrz_cli.graph_eval", "GraphEvalOptions", "sweep"), show_default=True,
+              help="Graph sizes per strategy.")
 @click.option("-o", "--output", required=True, type=click.Path(path_type=Path), help="Report folder.")
 @click.option("--force", is_flag=True, help="Write into an existing report folder.")
 def graph_eval_command(graph_assets, extent, resolution, tolerance, target_error, unit, sweep, output, force) -> None:
@@ -500,7 +664,8 @@ def graph_eval_command(graph_assets, extent, resolution, tolerance, target_error
 
 # -- demo ------------------------------------------------------------------------
 @cli.command("demo")
-@click.option("-o", "--output", "output_dir", type=click.Path(path_type=Path), default=Path("out/demo"), show_default=True)
+@click.option("-o", "--output", "output_dir", cls=_Option, type=click.Path(path_type=Path), show_default=True,
+              default=_Deferred("vrz_cli.demo", lambda demo: Path(_parameter_default(demo.run_demo, "output_dir"))))
 @click.option("--no-validate", is_flag=True, help="Skip the validators.")
 def demo_command(output_dir, no_validate) -> None:
     """Run the main job on the bundled sample and print what it made."""
@@ -561,7 +726,11 @@ def cli_message(error: VrzError, argv: list[str]) -> str:
             flag = flags.get(name)
             if flag:
                 message = re.sub(rf"(?<![\w-]){re.escape(name)}(=True)?(?![\w-])", flag, message)
-    return f"{message} ({error.where})" if error.where else message
+    text = f"{message} ({error.where})" if error.where else message
+    # Names from files reach messages and locations; a newline, NUL or
+    # terminal escape among them must not break the one error line.
+    return text if text.isprintable() else "".join(
+        character if character.isprintable() else character.encode("unicode_escape").decode("ascii") for character in text)
 
 
 def _run(argv: list[str]) -> int:

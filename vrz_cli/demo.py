@@ -7,23 +7,58 @@ skin, texture, clips) with two levels of detail and exports it back to GLB,
 writes an H-Anim LOA-1 reference skeleton, and validates every asset. Each
 step reports what it wrote. Last, it builds a motion graph over two more
 sample walks and synthesises a walk to a goal on it.
+
+The samples are package data (``vrz_cli.samples``, from ``samples/`` of the
+source tree), so an installed wheel runs the demo on its own. Each GLB is
+checked by the Khronos glTF-Validator when Node and the npm package are
+installed; without them the GLBs are written unchecked after one warning.
 """
 
 from __future__ import annotations
 
+import importlib.util
 import os
 import shutil
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from vrz_cli.errors import VrzError
+from vrz_cli.errors import UsageError, VrzError
+
 
 def samples_dir() -> Path:
-    """The bundled samples: ``<repo>/samples`` (source checkouts and editable installs)."""
+    """The bundled samples: the folder of the ``vrz_cli.samples`` package.
+
+    ``VRZ_SAMPLES`` overrides it; a source tree used without installing
+    (no ``vrz_cli.samples`` mapping) falls back to its ``samples/`` folder.
+    """
     override = os.environ.get("VRZ_SAMPLES")
     if override:
         return Path(override)
+    spec = importlib.util.find_spec("vrz_cli.samples")
+    if spec is not None and spec.submodule_search_locations:
+        return Path(next(iter(spec.submodule_search_locations)))
     return Path(__file__).resolve().parent.parent / "samples"
+
+
+def _validator_text(exported) -> str:
+    """``; glTF-Validator: …`` for an export the validator checked, else nothing."""
+    if exported.validator_errors is None:
+        return ""
+    return f"; glTF-Validator: {exported.validator_errors} errors, {exported.validator_warnings} warnings"
+
+
+def _export_glb(report: "DemoReport", asset_path: Path, glb_path: Path, validate: bool, clip: str | None = None):
+    """Export ``asset_path`` (its ``clip``, default all) as ``glb_path``, recorded in ``report``.
+
+    The GLB is checked by the glTF-Validator when ``validate`` and the
+    validator is installed (the demo warns once when it is not). Returns the
+    export result and its :func:`_validator_text`.
+    """
+    from vrz_cli.export_gltf import ExportGltfOptions, export_gltf
+
+    exported = export_gltf(asset_path, glb_path, ExportGltfOptions(clip=clip, validate=None if validate else False))
+    report.outputs.append(glb_path)
+    return exported, _validator_text(exported)
 
 
 @dataclass
@@ -49,9 +84,34 @@ class DemoReport:
         self.failed = self.failed or bool(errors)
 
 
+# Left in the demo's output folder, so a later demo replaces only what a demo wrote.
+DEMO_MARKER = ".vrz-demo"
+
+
+def _prepare_output(output_dir: Path) -> None:
+    """An empty ``output_dir`` for the demo: new, empty, or emptied when an earlier demo wrote it.
+
+    Anything else (a file, a link, a folder with other contents) is refused
+    with a usage error (exit 2): the demo never deletes what is not its own.
+    """
+    if output_dir.is_symlink() or (output_dir.exists() and not output_dir.is_dir()):
+        raise UsageError("output exists and is not a folder; not replacing it", where=output_dir)
+    if output_dir.is_dir():
+        contents = list(output_dir.iterdir())
+        if contents and not (output_dir / DEMO_MARKER).is_file():
+            raise UsageError(f"output folder exists and was not written by vrz demo (no {DEMO_MARKER} file); not replacing it",
+                             where=output_dir)
+        for item in contents:  # the contents, not the folder: it may be the current directory
+            if item.is_dir() and not item.is_symlink():
+                shutil.rmtree(item)
+            else:
+                item.unlink()
+    output_dir.mkdir(parents=True, exist_ok=True)
+    (output_dir / DEMO_MARKER).write_text("written by vrz demo; the next vrz demo may replace this folder\n", encoding="utf-8")
+
+
 def run_demo(output_dir: str | os.PathLike = "out/demo", *, validate: bool = True) -> DemoReport:
     from vrz_cli.export_bvh import ExportBvhOptions, export_bvh
-    from vrz_cli.export_gltf import ExportGltfOptions, export_gltf
     from vrz_cli.import_bvh import ImportBvhOptions, import_bvh
     from vrz_cli.import_character import ImportCharacterOptions, import_character
     from vrz_cli.hanim_skeleton import HanimSkeletonOptions, hanim_skeleton
@@ -60,9 +120,7 @@ def run_demo(output_dir: str | os.PathLike = "out/demo", *, validate: bool = Tru
     sample = samples_dir() / "bvh" / "walk_35_01.bvh"
     if not sample.is_file():
         raise VrzError("bundled sample is missing", where=sample)
-    if output_dir.exists():
-        shutil.rmtree(output_dir)
-    output_dir.mkdir(parents=True)
+    _prepare_output(output_dir)
     report = DemoReport()
 
     imported = import_bvh(sample, output_dir, ImportBvhOptions(skin="smooth"))
@@ -72,9 +130,7 @@ def run_demo(output_dir: str | os.PathLike = "out/demo", *, validate: bool = Tru
         f"{imported.seconds:.2f} s; unit {imported.unit}; naming {imported.convention or 'none'})"
     )
     glb_path = output_dir / f"{imported.asset_path.stem}.glb"
-    exported = export_gltf(imported.asset_path, glb_path, ExportGltfOptions(validate=validate))
-    report.outputs.append(glb_path)
-    validator = f"; glTF-Validator: {exported.validator_errors} errors, {exported.validator_warnings} warnings" if validate else ""
+    exported, validator = _export_glb(report, imported.asset_path, glb_path, validate)
     report.lines.append(
         f"exported {glb_path} ({exported.joints} joints, mannequin of {exported.vertices} vertices, "
         f"{exported.animations} animation{validator})"
@@ -94,10 +150,7 @@ def run_demo(output_dir: str | os.PathLike = "out/demo", *, validate: bool = Tru
         f"{character.textures} texture, {len(character.clips)} clips at {character.frames_per_second:g} fps; {lod_text})"
     )
     character_glb = output_dir / "CesiumMan.glb"
-    character_export = export_gltf(character.asset_path, character_glb, ExportGltfOptions(validate=validate))
-    report.outputs.append(character_glb)
-    validator = (f"; glTF-Validator: {character_export.validator_errors} errors, {character_export.validator_warnings} warnings"
-                 if validate else "")
+    character_export, validator = _export_glb(report, character.asset_path, character_glb, validate)
     report.lines.append(
         f"exported {character_glb} ({character_export.joints} joints, {character_export.vertices} vertices, "
         f"{character_export.animations} animations, {len(character_export.lod_files)} LOD file{validator})"
@@ -120,7 +173,6 @@ def run_demo(output_dir: str | os.PathLike = "out/demo", *, validate: bool = Tru
 
 def _retarget_step(report: DemoReport, source: Path, target: Path, out: Path, validate: bool) -> None:
     """The sample walk onto another humanoid (other proportions, rest pose and joints), feet cleaned, as GLB."""
-    from vrz_cli.export_gltf import ExportGltfOptions, export_gltf
     from vrz_cli.retarget import RetargetOptions, retarget
 
     result = retarget(source.parent, target.parent, out, RetargetOptions(report=True))
@@ -131,15 +183,12 @@ def _retarget_step(report: DemoReport, source: Path, target: Path, out: Path, va
     report.lines.append(f"retargeted {source.stem} onto {target.stem}: {result.asset_path} "
                         f"({clip['frames']} frames, leg ratio {clip['leg_ratio']:.3f}; foot slip during contact {slips})")
     glb = out.with_suffix(".glb")
-    exported = export_gltf(result.asset_path, glb, ExportGltfOptions(clip=result.clips[0], validate=validate))
-    report.outputs.append(glb)
-    validator = f"; glTF-Validator: {exported.validator_errors} errors, {exported.validator_warnings} warnings" if validate else ""
+    exported, validator = _export_glb(report, result.asset_path, glb, validate, clip=result.clips[0])
     report.lines.append(f"exported {glb} ({exported.joints} joints, {exported.vertices} vertices{validator})")
 
 
 def _motion_graph_step(output_dir: Path, report: DemoReport, validate: bool) -> None:
     """Two sample walks of one subject into one asset, a motion graph over them, a synthesised walk to a goal, its GLB."""
-    from vrz_cli.export_gltf import ExportGltfOptions, export_gltf
     from vrz_cli.build_graph import BuildGraphOptions, build_graph
     from vrz_cli.synth import SynthOptions, synth
     from vrz_cli.import_bvh import ImportBvhOptions, add_bvh_clip, import_bvh
@@ -165,9 +214,7 @@ def _motion_graph_step(output_dir: Path, report: DemoReport, validate: bool) -> 
     )
     report.failed = report.failed or not walked.reached
     glb_path = output_dir / "walk_to_goal.glb"
-    exported = export_gltf(walked.asset_path, glb_path, ExportGltfOptions(clip=walked.animation_path.rsplit("/", 1)[-1], validate=validate))
-    report.outputs.append(glb_path)
-    validator = f"; glTF-Validator: {exported.validator_errors} errors, {exported.validator_warnings} warnings" if validate else ""
+    exported, validator = _export_glb(report, walked.asset_path, glb_path, validate, clip=walked.animation_path.rsplit("/", 1)[-1])
     report.lines.append(f"exported {glb_path} ({exported.animations} animation{validator})")
     if validate:
         for path in (graph.asset_path, walked.asset_path):
@@ -180,7 +227,6 @@ DEMO_SENTENCE = "Hello, my name is Bob."
 
 def _speak(report: DemoReport, walk_asset: Path, output_dir: Path, validate: bool) -> None:
     """The walking mannequin says :data:`DEMO_SENTENCE` on a generated head: USD, WAV and GLB, validated."""
-    from vrz_cli.export_gltf import ExportGltfOptions, export_gltf
     from vrz_cli.speech_sync import SpeechSyncOptions, speech_sync
 
     speaking = speech_sync(walk_asset, output_dir / f"{walk_asset.stem}_speaking",
@@ -192,9 +238,7 @@ def _speak(report: DemoReport, walk_asset: Path, output_dir: Path, validate: boo
         f" {len(speaking.blend_shapes)} blend-shape weights on a generated head)"
     )
     glb_path = output_dir / f"{speaking.asset_path.stem}.glb"
-    exported = export_gltf(speaking.asset_path, glb_path, ExportGltfOptions(validate=validate))
-    report.outputs.append(glb_path)
-    validator = f"; glTF-Validator: {exported.validator_errors} errors, {exported.validator_warnings} warnings" if validate else ""
+    exported, validator = _export_glb(report, speaking.asset_path, glb_path, validate)
     report.lines.append(f"exported {glb_path} ({exported.vertices} vertices, {exported.morph_targets} morph targets,"
                         f" {exported.animations} animation{validator})")
     if validate:

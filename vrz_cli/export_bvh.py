@@ -20,6 +20,7 @@ from vrz_cli.core import quat
 from vrz_cli.core.units import UNITS
 from vrz_cli.errors import UsageError
 from vrz_cli.io import bvh as bvh_codec
+from vrz_cli.io.atomic import check_output_file, output_lock
 from vrz_cli.usd.motion import bvh_channels, source_meters_per_unit
 from vrz_cli.usd.skel import animation_in_skeleton_order, end_sites, find_clip, find_skeleton_prim, read_animation, read_skeleton
 from vrz_cli.usd.stage import Asset
@@ -55,6 +56,13 @@ class ExportBvhResult:
 def export_bvh(asset_path: str | os.PathLike, output: str | os.PathLike, options: ExportBvhOptions = ExportBvhOptions()) -> ExportBvhResult:
     """Write one clip of the asset at ``asset_path`` to the BVH file ``output`` (Y up, 1 / fps frame time)."""
     asset = Asset.open(asset_path)
+    # Never one of the asset's own files; a regular file or a new path only.
+    output = check_output_file(output, asset.own_files())
+    with output_lock(output):
+        return _export(asset, output, options)
+
+
+def _export(asset: Asset, output: Path, options: ExportBvhOptions) -> ExportBvhResult:
     skel_prim = find_skeleton_prim(asset)
     skeleton = read_skeleton(skel_prim)
     clip_prim = find_clip(asset, skel_prim, options.clip)

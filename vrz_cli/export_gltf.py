@@ -23,8 +23,20 @@
 * glTF is metres and Y up: a stage in other units is scaled, a Z-up stage is
   put under a node rotating Z up to Y up.
 
-The result passes the Khronos glTF-Validator; with ``validate`` the exporter
-runs it and deletes the file if it reports errors, so no invalid GLB is left.
+The result passes the Khronos glTF-Validator. ``validate`` says whether the
+exporter runs it (Node and the npm package ``gltf-validator``): None (the
+default) when it is installed, with one warning per process when it is not;
+True requires it, and a missing validator is refused before anything is
+written; False skips it. The validator checks the temporary file: one it
+reports errors in is deleted and never replaces ``output``, so no invalid
+GLB is left; an unvalidated GLB is complete and stays.
+
+Outputs: ``output`` (and each LOD GLB and WAV beside it) must be a new path
+or a regular file, and none of the asset's own files
+(:func:`vrz_cli.io.atomic.check_output_file`); a second export to the same
+``output`` while one runs is refused (:func:`vrz_cli.io.atomic.output_lock`).
+A GLB replaces the previous file only once complete (and valid, when
+validated).
 """
 
 from __future__ import annotations
@@ -39,6 +51,7 @@ import numpy as np
 from vrz_cli.core import quat
 from vrz_cli.core.mesh import SkinnedMesh
 from vrz_cli.errors import BadDataError, UsageError, ValidationError
+from vrz_cli.io.atomic import atomic_output, check_output_file, output_lock
 from vrz_cli.io.gltf.write import ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER, GltfBuilder
 from vrz_cli.usd.character import speech_audio_sources, stage_units
 from vrz_cli.usd.integument import bound_meshes, lod_variant_prims, lod_variant_selected, lod_variants
@@ -46,8 +59,10 @@ from vrz_cli.usd.skel import (animation_in_skeleton_order, bind_transforms, blen
                               find_skeleton_prim, read_animation, read_skeleton)
 from vrz_cli.usd.skel import rest_scales as read_rest_scales
 from vrz_cli.usd.stage import Asset
+from vrz_cli.core.mannequin import DEFAULT_SKIN_MODE, SKIN_MODES
 
-SKIN_CHOICES = ("asset", "smooth", "rigid", "stitched", "none")
+# ExportGltfOptions.skin: the asset's own meshes, a regenerated mannequin (its default mode first), or none.
+SKIN_CHOICES = ("asset", *sorted(SKIN_MODES, key=lambda mode: mode != DEFAULT_SKIN_MODE), "none")
 
 
 @dataclass(frozen=True)
@@ -55,12 +70,13 @@ class ExportGltfOptions:
     """``clip``: only this clip (default: all). ``skin``: "asset" uses the
     integument's meshes (the mannequin if there are none), a mode name
     regenerates the mannequin in that mode, "none" writes the skeleton only.
-    ``validate``: run the Khronos glTF-Validator on the result. ``lods``:
-    also write every other variant of the ``lod`` variant set as its own GLB."""
+    ``validate``: run the Khronos glTF-Validator on the result (None: when it
+    is installed; True: require it; False: never). ``lods``: also write every
+    other variant of the ``lod`` variant set as its own GLB."""
 
     clip: str | None = None
     skin: str = "asset"
-    validate: bool = True
+    validate: bool | None = None
     lods: bool = True
 
 
@@ -76,6 +92,8 @@ class LodFile:
 
 @dataclass(frozen=True)
 class ExportGltfResult:
+    """``validator_errors``/``validator_warnings``: the validator's counts, None when it did not run."""
+
     path: Path
     joints: int
     vertices: int
@@ -201,7 +219,7 @@ def _morph_targets(builder: GltfBuilder, mesh: SkinnedMesh) -> list[dict]:
             values = np.asarray(values, dtype=np.float32)
             moving = np.count_nonzero(np.any(values != 0.0, axis=1))
             if moving * 3 < len(values):
-                target[semantic] = builder.add_sparse_accessor(values, min_max=True if semantic == "POSITION" else None)
+                target[semantic] = builder.add_accessor(values, sparse=True, min_max=True if semantic == "POSITION" else None)
             else:
                 target[semantic] = builder.add_accessor(values, target=ARRAY_BUFFER)
         targets.append(target)
@@ -299,10 +317,23 @@ class _MaterialWriter:
 
 def export_gltf(asset_path: str | os.PathLike, output: str | os.PathLike, options: ExportGltfOptions = ExportGltfOptions()) -> ExportGltfResult:
     """Write the asset as a GLB at ``output`` (plus one GLB per other LOD variant when ``options.lods``)."""
+    from vrz_cli.io.gltf.validator import should_validate
+
     output = Path(output)
+    # Decided before anything is written: a required but missing validator writes nothing.
+    options = replace(options, validate=should_validate(options.validate))
     asset = Asset.open(asset_path)
+    # The asset's own files (layers, textures, audio) are never an output.
+    protected = asset.own_files()
+    check_output_file(output, protected)
+    with output_lock(output):
+        return _export_variants(asset, output, options, protected)
+
+
+def _export_variants(asset: Asset, output: Path, options: ExportGltfOptions, protected: frozenset[Path]) -> ExportGltfResult:
+    """The GLB at ``output`` and, with ``options.lods``, one per other LOD variant beside it."""
     variant_prims = lod_variant_prims(asset.stage)
-    result = _export_one(asset, output, options)
+    result = _export_one(asset, output, options, protected)
     if not options.lods or not variant_prims or options.skin != "asset":
         return result
     lod_files = []
@@ -313,13 +344,14 @@ def export_gltf(asset_path: str | os.PathLike, output: str | os.PathLike, option
         if variant == selected:
             continue
         with lod_variant_selected(asset.stage, prim, variant):
-            lod_path = output.with_name(f"{output.stem}_{variant}{output.suffix}")
-            lod_result = _export_one(asset, lod_path, options)
+            lod_path = check_output_file(output.with_name(f"{output.stem}_{variant}{output.suffix}"), protected)
+            lod_result = _export_one(asset, lod_path, options, protected)
             lod_files.append(LodFile(lod_path, variant, lod_result.vertices, lod_result.triangles))
     return replace(result, lod_files=tuple(lod_files))
 
 
-def _export_one(asset: Asset, output: Path, options: ExportGltfOptions) -> ExportGltfResult:
+def _export_one(asset: Asset, output: Path, options: ExportGltfOptions,
+                protected: frozenset[Path] = frozenset()) -> ExportGltfResult:
     skel_prim = find_skeleton_prim(asset)
     skeleton = read_skeleton(skel_prim)
     bind_world = bind_transforms(skel_prim, skeleton.joint_count)
@@ -390,27 +422,31 @@ def _export_one(asset: Asset, output: Path, options: ExportGltfOptions) -> Expor
 
     animation_count = _add_animations(builder, asset, skeleton, joint_nodes, meters_per_unit, options.clip, mesh_nodes)
     builder.add_scene(scene_nodes, name=asset.default_prim.GetName())
-    output.parent.mkdir(parents=True, exist_ok=True)
-    audio = _speech_audio(asset, output)
+    check_output_file(output, protected)
+    audio = _speech_audio(asset, output, protected)
     if audio:
         builder.set_extras({"vrz": {"audio": audio}})
-    builder.write_glb(output)
     errors = warnings = None
-    if options.validate:
-        from vrz_cli.io.gltf.validator import validate_gltf
+    # The validator reads the temporary file: a GLB with errors never replaces the previous one.
+    with atomic_output(output) as temporary:
+        with open(temporary, "wb") as stream:
+            stream.write(builder.to_glb())
+            stream.flush()
+            os.fsync(stream.fileno())
+        if options.validate:
+            from vrz_cli.io.gltf.validator import validate_gltf
 
-        report = validate_gltf(output)
-        errors, warnings = report.errors, report.warnings
-        if report.errors:
-            first = next((m for m in report.messages if m.severity == "error"), None)
-            output.unlink(missing_ok=True)
-            raise ValidationError(f"glTF-Validator found {report.errors} errors; first: {first}", where=output)
+            report = validate_gltf(temporary)
+            errors, warnings = report.errors, report.warnings
+            if report.errors:
+                first = next((m for m in report.messages if m.severity == "error"), None)
+                raise ValidationError(f"glTF-Validator found {report.errors} errors; first: {first}", where=output)
     return ExportGltfResult(output, skeleton.joint_count, vertex_count, animation_count, errors, warnings,
                             triangles=triangle_count, meshes=len(meshes), morph_targets=morph_count,
                             materials=len(materials.materials), textures=len(materials.images))
 
 
-def _speech_audio(asset: Asset, output: Path) -> list[dict]:
+def _speech_audio(asset: Asset, output: Path, protected: frozenset[Path] = frozenset()) -> list[dict]:
     """Copy each Speech prim's WAV beside the GLB; their URIs and start offsets for the GLB's extras.
 
     ``startTime``/``endTime`` are seconds from the start of the animations
@@ -423,7 +459,7 @@ def _speech_audio(asset: Asset, output: Path) -> list[dict]:
     entries = []
     for number, source in enumerate(sources):
         name = output.with_suffix(".wav").name if len(sources) == 1 else f"{output.stem}_{number}.wav"
-        write_bytes(output.parent / name, source.file.read_bytes())
+        write_bytes(check_output_file(output.parent / name, protected), source.file.read_bytes())
         entries.append({
             "uri": name,
             "startTime": source.start_time_code / fps,

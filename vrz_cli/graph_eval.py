@@ -31,12 +31,15 @@ from vrz_cli.graph import build as graph_build
 from vrz_cli.graph import search as graph_search
 from vrz_cli.io.atomic import write_text
 from vrz_cli.io.png import write_png
-from vrz_cli.synth import SEARCH_OPTIONS
+from vrz_cli.graph.search import STEP_SEARCH_OPTIONS as SEARCH_OPTIONS
 from vrz_cli.usd.graph_prim import LoadedGraph, read_motion_graph
 from vrz_cli.usd.stage import Asset
 
-__all__ = ["STRATEGY_SWEEPS", "GraphEvalOptions", "GraphEvalResult", "graph_eval", "format_report", "colour_map",
+__all__ = ["STRATEGY_SWEEPS", "UNITS", "GraphEvalOptions", "GraphEvalResult", "graph_eval", "format_report", "colour_map",
            "heat_map", "error_plot"]
+
+# GraphEvalOptions.unit: metres, or heights of the graph's skeleton.
+UNITS = ("m", "height")
 
 STRATEGY_SWEEPS = {
     "S0+SC": ("threshold factor", (0.6, 0.8, 1.0, 1.4, 2.0)),
@@ -131,8 +134,8 @@ def _summary(run: NavigationErrorGrid, scale: float) -> dict:
 def graph_eval(graph_assets: Sequence[str | os.PathLike], output_dir: str | os.PathLike,
                options: GraphEvalOptions = GraphEvalOptions()) -> GraphEvalResult:
     """Evaluate navigation on the stored graphs and on S0+SC, SR+SC, SD+SC graphs of several sizes over the same clips."""
-    if options.unit not in ("m", "height"):
-        raise UsageError(f"unit must be m or height, got {options.unit!r}", parameters=("unit",))
+    if options.unit not in UNITS:
+        raise UsageError(f"unit must be {' or '.join(UNITS)}, got {options.unit!r}", parameters=("unit",))
     for name in ("extent", "tolerance", "target_error"):
         value = getattr(options, name)
         if not (math.isfinite(value) and value > 0.0):

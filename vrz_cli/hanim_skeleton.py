@@ -17,7 +17,10 @@ from pathlib import Path
 import numpy as np
 
 from vrz_cli import hanim
-from vrz_cli.usd.humanoid import Naming, Site, write_humanoid_skeleton
+from vrz_cli.core.mannequin import DEFAULT_SKIN_MODE
+from vrz_cli.hanim.naming import Naming
+from vrz_cli.usd.humanoid import Site, write_humanoid_skeleton
+from vrz_cli.usd.integument import write_mannequin_layer
 from vrz_cli.usd.stage import Asset, StageSettings
 
 
@@ -30,7 +33,7 @@ class HanimSkeletonOptions:
     """
 
     loa: int = 1
-    skin: str | None = "smooth"
+    skin: str | None = DEFAULT_SKIN_MODE
     force: bool = False
     time_codes_per_second: float = 60.0
 
@@ -63,8 +66,6 @@ def hanim_skeleton(output: str | os.PathLike, options: HanimSkeletonOptions = Ha
         with asset.controller("skeleton") as controller:
             write_humanoid_skeleton(controller.stage, asset.default_prim.GetPath(), skeleton, naming, sites, loa=options.loa)
         if options.skin:
-            from vrz_cli.import_bvh import write_mannequin_layer
-
             tips = [(site.joint, site.offset) for site in sites if site.kind == "endEffector"]
             write_mannequin_layer(asset, skeleton, tips, options.skin)
     return HanimSkeletonResult(folder / f"{folder.name}.usda", int(options.loa), skeleton.joint_count, len(sites))

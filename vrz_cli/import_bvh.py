@@ -24,12 +24,15 @@ import numpy as np
 
 from vrz_cli.core import quat
 from vrz_cli.core.motion import skeleton_mismatch
+from vrz_cli.core.limits import check_frame_rate
 from vrz_cli.core.skeleton import Skeleton
 from vrz_cli.core.units import detect_unit, meters_per_unit, rest_extent
 from vrz_cli.errors import BadDataError, UsageError
 from vrz_cli.io import bvh as bvh_codec
 from vrz_cli.usd import motion as usd_motion
-from vrz_cli.usd.humanoid import resolve_naming
+from vrz_cli.hanim.naming import resolve_naming
+from vrz_cli.core.mannequin import DEFAULT_SKIN_MODE
+from vrz_cli.usd.integument import write_mannequin_layer
 from vrz_cli.usd.skel import SKELETON_PRIM, read_skeleton
 from vrz_cli.core.names import make_identifier
 from vrz_cli.usd.stage import Asset, StageSettings, motion_layer_format
@@ -61,7 +64,7 @@ class ImportBvhOptions:
     layer_format: Literal["auto", "usda", "usdc"] = "auto"
     convention: str | None = None
     mapping_file: str | None = None
-    skin: str | None = "smooth"
+    skin: str | None = DEFAULT_SKIN_MODE
     clip_name: str | None = None
     force: bool = False
 
@@ -200,28 +203,13 @@ def write_motion_clip(asset: Asset, motion: ConvertedMotion, clip: str, *, sourc
                                  frames_per_second=motion.frames_per_second, source_name=source_name, bind=bind)
 
 
-def write_mannequin_layer(asset: Asset, skeleton: Skeleton, tips, mode: str) -> None:
-    from vrz_cli.core import mannequin
-    from vrz_cli.usd.integument import write_skinned_mesh
-
-    mesh = mannequin.build_mannequin(skeleton, mode=mode, tips=tips)
-    root_path = asset.default_prim.GetPath()
-    with asset.controller("integument") as controller:
-        write_skinned_mesh(
-            controller.stage,
-            root_path.AppendChild("Mannequin"),
-            root_path.AppendChild(SKELETON_PRIM),
-            mesh,
-            custom_data={"vrz:mannequin": mode},
-        )
-
-
 def import_bvh(path: str | os.PathLike, output_dir: str | os.PathLike, options: ImportBvhOptions = ImportBvhOptions()) -> ImportResult:
     """Import one BVH file as a new asset ``<output_dir>/<stem>/<stem>.usda``."""
     path = Path(path)
     bvh_file = bvh_codec.read_bvh(path, lenient=options.lenient)
     if bvh_file.frame_count == 0:
         raise BadDataError("the file has no motion frames", where=path)
+    check_frame_rate(bvh_file.frames_per_second, what="the frame rate (1 / Frame Time)", where=path, error=BadDataError)
     motion = convert_bvh(bvh_file, options)
     naming = resolve_naming(motion.skeleton.source_names, convention=options.convention, mapping_file=options.mapping_file)
     asset_name = Path(path).stem
@@ -265,6 +253,7 @@ def add_bvh_clip(path: str | os.PathLike, asset_path: str | os.PathLike, options
     bvh_file = bvh_codec.read_bvh(path, lenient=options.lenient)
     if bvh_file.frame_count == 0:
         raise BadDataError("the file has no motion frames", where=path)
+    check_frame_rate(bvh_file.frames_per_second, what="the frame rate (1 / Frame Time)", where=path, error=BadDataError)
     skel_prim = asset.stage.GetPrimAtPath(asset.default_prim.GetPath().AppendChild(SKELETON_PRIM))
     if not skel_prim:
         raise BadDataError("asset has no skeleton to add clips to", where=asset.root_path)

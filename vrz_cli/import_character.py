@@ -35,10 +35,10 @@ from vrz_cli.core.mesh import decimated
 from vrz_cli.errors import BadDataError, UsageError
 from vrz_cli.io.gltf.character import Character, ReadOptions, read_character
 from vrz_cli.io.gltf.materials import TEXTURES_FOLDER
-from vrz_cli.io.textures import convert_for_usd, thumbnail
+from vrz_cli.io.textures import MAX_IMAGE_PIXELS, convert_for_usd, thumbnail
 from vrz_cli.usd.character import write_integument_layer, write_motion_layer, write_skeleton_layer
 from vrz_cli.usd.integument import GeometryLevel
-from vrz_cli.usd.stage import INTEGUMENT_USDC_VALUES, USDC_THRESHOLD, Asset, StageSettings
+from vrz_cli.usd.stage import INTEGUMENT_USDC_VALUES, LAYER_FORMATS, MOTION_LAYER_FORMATS, USDC_THRESHOLD, Asset, StageSettings
 
 logger = logging.getLogger(__name__)
 
@@ -46,6 +46,8 @@ __all__ = ["ImportCharacterOptions", "ImportCharacterResult", "LodReport", "impo
 
 # Pixels on the longer side of a base colour thumbnail.
 THUMBNAIL_SIZE = 128
+# ImportCharacterOptions.uv: keep the file's UVs, or generate them (xatlas) for meshes without.
+UV_MODES = ("keep", "auto")
 
 
 
@@ -62,6 +64,10 @@ class ImportCharacterOptions:
     meshes that have none). ``frames_per_second``: the time-code grid
     (default: the rate the keyframes fall on). ``layer_format``: motion layer
     ``usda``, ``usdc`` or ``auto``. ``max_influences``: joints kept per vertex.
+    ``allow_outside``: folders besides the file's own that buffer and image
+    URIs may point into (by default a URI leaving the file's folder is
+    refused). ``max_image_pixels``: the most pixels (width × height) one
+    image may have, checked from its header before decoding (8192 × 8192).
     """
 
     convention: str | None = None
@@ -73,6 +79,8 @@ class ImportCharacterOptions:
     layer_format: str = "auto"
     max_influences: int = 8
     force: bool = False
+    allow_outside: tuple[Path, ...] = ()
+    max_image_pixels: int = MAX_IMAGE_PIXELS
 
 
 @dataclass(frozen=True)
@@ -147,17 +155,25 @@ def _geometry_levels(character: Character, options: ImportCharacterOptions) -> t
 
 def _read_options(options: ImportCharacterOptions) -> ReadOptions:
     return ReadOptions(convention=options.convention, mapping_file=options.mapping_file,
-                       frames_per_second=options.frames_per_second, max_influences=options.max_influences, uv=options.uv)
+                       frames_per_second=options.frames_per_second, max_influences=options.max_influences, uv=options.uv,
+                       allow_outside=tuple(Path(folder) for folder in options.allow_outside),
+                       max_image_pixels=options.max_image_pixels)
 
 
-def _write_textures(asset: Asset, character: Character, max_texture: int | None) -> None:
+def _write_textures(asset: Asset, character: Character, max_texture: int | None, max_pixels: int = MAX_IMAGE_PIXELS) -> None:
     """The texture files under ``<asset>/textures/`` (downscaled to ``max_texture`` pixels) and each base colour thumbnail."""
     texture_folder = asset.folder / TEXTURES_FOLDER
     written: dict[str, Path] = {}
+    source_of: dict[str, str | None] = {}
     for image in character.images:
-        target = convert_for_usd(image.data, image.mime, texture_folder, image.stem, max_size=max_texture,
-                                 color_space=image.color_space)
+        try:
+            target = convert_for_usd(image.data, image.mime, texture_folder, image.stem, max_size=max_texture,
+                                     color_space=image.color_space, max_pixels=max_pixels)
+        except BadDataError as error:
+            # The image's place in the source file, not the staging folder that vanishes with the error.
+            raise BadDataError(error.message, where=image.where or error.where, parameters=error.parameters) from None
         written[image.file] = target
+        source_of[image.file] = image.where
         if f"./{TEXTURES_FOLDER}/{target.name}" != image.file:
             raise BadDataError(f"texture {image.stem!r} was written as {target.name!r}, expected {Path(image.file).name!r}")
     for mesh in character.meshes:
@@ -166,26 +182,33 @@ def _write_textures(asset: Asset, character: Character, max_texture: int | None)
         texture = next(m.base_color_texture for m in mesh.materials if m.base_color_texture is not None)
         thumb_path = asset.folder / mesh.thumbnail
         if texture.file in written and not thumb_path.is_file():
-            thumbnail(written[texture.file], thumb_path, size=THUMBNAIL_SIZE)
+            try:
+                thumbnail(written[texture.file], thumb_path, size=THUMBNAIL_SIZE, max_pixels=max_pixels)
+            except BadDataError as error:
+                raise BadDataError(error.message, where=source_of[texture.file] or error.where,
+                                   parameters=error.parameters) from None
 
 
 def _layer_format(options: ImportCharacterOptions, character: Character) -> str:
-    if options.layer_format in ("usda", "usdc"):
+    if options.layer_format in LAYER_FORMATS:
         return options.layer_format
-    if options.layer_format != "auto":
+    if options.layer_format not in MOTION_LAYER_FORMATS:
         raise UsageError(f"layer_format must be usda, usdc or auto, got {options.layer_format!r}", parameters=("layer_format",))
     samples = sum(clip.frame_count for clip in character.clips) * character.skeleton.skeleton.joint_count
     return "usdc" if samples > USDC_THRESHOLD else "usda"
 
 
 def _check_options(options: ImportCharacterOptions) -> None:
-    if options.uv not in ("keep", "auto"):
-        raise UsageError(f"uv must be keep or auto, got {options.uv!r}", parameters=("uv",))
+    if options.uv not in UV_MODES:
+        raise UsageError(f"uv must be {' or '.join(UV_MODES)}, got {options.uv!r}", parameters=("uv",))
     if options.max_texture is not None and (isinstance(options.max_texture, bool) or not isinstance(options.max_texture, int)
                                             or options.max_texture < 1):
         raise UsageError(f"max_texture must be a positive number of pixels, got {options.max_texture!r}", parameters=("max_texture",))
     if isinstance(options.max_influences, bool) or not isinstance(options.max_influences, int) or not 1 <= options.max_influences <= 8:
         raise UsageError(f"max influences must be 1…8, got {options.max_influences!r}")
+    if isinstance(options.max_image_pixels, bool) or not isinstance(options.max_image_pixels, int) or options.max_image_pixels < 1:
+        raise UsageError(f"max_image_pixels must be a positive number of pixels, got {options.max_image_pixels!r}",
+                         parameters=("max_image_pixels",))
     for ratio in options.lod:
         if isinstance(ratio, bool) or not isinstance(ratio, (int, float)) or not 0.0 < float(ratio) < 1.0:
             raise UsageError(f"lod ratios must lie in (0, 1), got {ratio!r}", parameters=("lod",))
@@ -214,7 +237,7 @@ def import_character(path: str | os.PathLike, output: str | os.PathLike,
         if _integument_samples(character) > INTEGUMENT_USDC_VALUES:
             asset.set_layer_format("integument", "usdc")
         levels, reports = _geometry_levels(character, options)
-        _write_textures(asset, character, options.max_texture)
+        _write_textures(asset, character, options.max_texture, options.max_image_pixels)
         write_integument_layer(asset, character, levels)
         if character.clips:
             write_motion_layer(asset, character)

@@ -3,7 +3,9 @@
 The summary is a plain dict (``--json`` prints it, see
 :func:`vrz_cli.usd.asset_info.asset_summary`); prim paths in it are stage
 paths and file names are relative to the asset folder, so the output is the
-same wherever the asset lives.
+same wherever the asset lives. :func:`info_each` summarises several assets;
+one that cannot be read (a truncated or garbage layer, no asset at all) is
+its error, and the others are still summarised.
 """
 
 from __future__ import annotations
@@ -11,6 +13,7 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass
 
+from vrz_cli.errors import VrzError
 from vrz_cli.usd.asset_info import asset_summary
 
 
@@ -33,6 +36,17 @@ def asset_info(path: str | os.PathLike) -> dict:
 def info(path: str | os.PathLike) -> InfoResult:
     """Summarise the asset at ``path``."""
     return InfoResult(asset_summary(path))
+
+
+def info_each(paths) -> list[InfoResult | VrzError]:
+    """:func:`info` of each path in order; an asset that cannot be summarised is its :class:`VrzError`."""
+    results: list[InfoResult | VrzError] = []
+    for path in paths:
+        try:
+            results.append(info(path))
+        except VrzError as error:
+            results.append(error)
+    return results
 
 
 def format_info(summary: dict) -> str:

@@ -18,13 +18,13 @@ from __future__ import annotations
 
 import json
 import time
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from vrz_cli.core.motion import resample
+from vrz_cli.core.limits import check_frame_rate, check_joint_samples
+from vrz_cli.core.motion import calibration_frames, resample
 from vrz_cli.core.retargeting import (
     cleanup_footskate,
     contact_slip,
@@ -34,20 +34,25 @@ from vrz_cli.core.retargeting import (
     leg_length,
     transfer,
 )
-from vrz_cli.core.skeleton import forward_kinematics, partial_forward_kinematics
+from vrz_cli.core.plausibility import FloorHeights, Track, check_clip, floor_heights, join_floor_heights, plausibility_lines
+from vrz_cli.core.skeleton import forward_kinematics, partial_forward_kinematics, trs_matrices
+from vrz_cli.core.skinning import skin_points, skinning_matrices
 from vrz_cli.errors import BadDataError, UsageError
 from vrz_cli.io.atomic import write_text
+from vrz_cli.io.inputs import read_toml
 from vrz_cli.usd.motion import has_time_samples, hanim_joint_names, write_retargeted_clips
 from vrz_cli.usd.skel import (
     MOTION_SCOPE,
     SKELETON_PRIM,
     animation_in_skeleton_order,
+    bind_transforms,
     find_animations,
     find_clip,
     find_skeleton_prim,
     read_animation,
     read_skeleton,
 )
+from vrz_cli.usd.integument import bound_meshes
 from vrz_cli.usd.stage import Asset, motion_layer_format
 
 
@@ -88,8 +93,9 @@ class RetargetResult:
                     lines.append(f"  {side} foot slip during contact: {slip['target_before_mps']:.4f} m/s before cleanup, "
                                  f"{slip['target_after_mps']:.4f} after (source {slip.get('source_mps', float('nan')):.4f})")
                 bones = entry["bone_length_error_m"]
-                bones_text = "bone lengths kept (error < 1e-9 m)" if bones < 1e-9 else f"bone length error {bones:.2e} m"
-                lines.append(f"  {bones_text}, end-effector error {entry['end_effector_error_per_leg_length']:.3f} leg lengths")
+                lines.append("  bone lengths kept (error < 1e-9 m)" if bones < 1e-9 else f"  bone length error {bones:.2e} m")
+                lines.extend(f"  {line}" for line in plausibility_lines(entry.get("plausibility", {})))
+                lines.extend(f"  WARN {warning}" for warning in entry.get("warnings", []))
         first = self.report["clips"][0] if self.report["clips"] else {}
         unmapped = first.get("unmapped_target_joints", [])
         ambiguous = first.get("ambiguous_target_joints", [])
@@ -102,11 +108,8 @@ class RetargetResult:
 def load_pair_file(path, source_names, target_names) -> dict[str, str]:
     """Explicit target → source joint pairs from TOML, every name checked against its skeleton."""
     path = Path(path)
-    text = path.read_text(encoding="utf-8")
-    try:
-        document = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as error:
-        raise BadDataError(f"bad TOML: {error}", where=path) from None
+    # Not UTF-8, invalid TOML, nesting too deep, a FIFO: each one clear line with the file.
+    document, text = read_toml(path, what="joint pair file")
     pairs = document.get("joints")
     if not isinstance(pairs, dict) or not pairs:
         raise BadDataError("mapping file needs a [joints] table of target = \"source\" pairs", where=path)
@@ -136,12 +139,19 @@ def _source_clips(asset: Asset, skel_prim, options: RetargetOptions) -> list:
     return [find_clip(asset, skel_prim, options.clip)]
 
 
-def _ground(positions: np.ndarray, feet: dict, frame_rate: float) -> float:
-    """Lowest foot joint (ankles and their descendants' tips are not known here) over the first 0.5 s."""
+def _ground_frames(frame_rate: float, rotations: np.ndarray | None = None) -> slice:
+    """The frames the ground height is measured over: the first 0.5 s after any leading calibration
+    frames (all rotations zero, a T-pose whose feet do not stand where the clip's do)."""
+    skip = calibration_frames(rotations) if rotations is not None and rotations.shape[0] > 1 else 0
+    return slice(skip, skip + max(1, int(frame_rate * 0.5)))
+
+
+def _ground(positions: np.ndarray, feet: dict, frames: slice) -> float:
+    """Lowest foot joint (ankles and their descendants' tips are not known here) over ``frames``."""
     if not feet:
-        return float(positions[: max(1, int(frame_rate * 0.5)), :, 1].min())
+        return float(positions[frames, :, 1].min())
     ankles = [chain[2] for chain in feet.values()]
-    return float(positions[: max(1, int(frame_rate * 0.5)), ankles, 1].min())
+    return float(positions[frames, ankles, 1].min())
 
 
 def retarget(source_path, target_path, output, options: RetargetOptions = RetargetOptions()) -> RetargetResult:
@@ -171,10 +181,24 @@ def retarget(source_path, target_path, output, options: RetargetOptions = Retarg
     source_leg = leg_length(source, source_hanim) if source_feet else source.height() / 2
     target_leg = leg_length(target, target_hanim) if target_feet else target.height() / 2
     leg_ratio = target_leg / source_leg
-    target_rate = target_asset.time_codes_per_second
-    source_rate = source_asset.time_codes_per_second
+    both_legs = {"left", "right"}
+    legs = (((source_feet["left"], source_feet["right"]), (target_feet["left"], target_feet["right"]))
+            if both_legs <= set(source_feet) and both_legs <= set(target_feet) else None)
+    # Bounded before any resampling allocates frames at the target's rate.
+    target_rate = check_frame_rate(target_asset.time_codes_per_second, what="the target's timeCodesPerSecond",
+                                   where=target_asset.root_path, error=BadDataError)
+    source_rate = check_frame_rate(source_asset.time_codes_per_second, what="the source's timeCodesPerSecond",
+                                   where=source_asset.root_path, error=BadDataError)
     _, target_rest_positions = forward_kinematics(target.parents, target.rest_rotations[None], target.rest_translations[None])
-    target_ground = _ground(target_rest_positions, target_feet, 1.0)
+    target_ground = _ground(target_rest_positions, target_feet, _ground_frames(1.0))
+
+    meshes: list = []
+
+    def target_meshes() -> list:
+        """The target's skinned meshes, read once (for the report's floor check)."""
+        if not meshes:
+            meshes.append(bound_meshes(Asset.open(target_path).stage, target_prim, target.joint_paths()))
+        return meshes[0]
 
     results = []
     for clip_prim in _source_clips(source_asset, source_prim, options):
@@ -182,15 +206,20 @@ def retarget(source_path, target_path, output, options: RetargetOptions = Retarg
         animation = read_animation(clip_prim)
         if not has_time_samples(clip_prim) or not animation["joints"]:
             raise BadDataError("source clip has zero frames", where=str(clip_prim.GetPath()))
+        resampled_frames = int(np.ceil(len(animation["times"]) * target_rate / source_rate)) + 1
+        check_joint_samples(resampled_frames, max(source.joint_count, target.joint_count), f"clip {clip_prim.GetName()!r}",
+                            where=str(clip_prim.GetPath()), error=BadDataError)
         translations, rotations = animation_in_skeleton_order(animation, source.joint_paths(), source)
         if not (np.all(np.isfinite(translations)) and np.all(np.isfinite(rotations))):
             raise BadDataError("source clip contains NaN or infinite values", where=str(clip_prim.GetPath()))
         source_pose = forward_kinematics(source.parents, rotations, translations)
         source_positions = source_pose[1]
-        source_ground = options.ground_height if options.ground_height is not None else _ground(source_positions, source_feet, source_rate)
+        ground_frames = _ground_frames(source_rate, rotations)
+        source_ground = options.ground_height if options.ground_height is not None else _ground(source_positions, source_feet, ground_frames)
         new_translations, new_rotations = transfer(
             source, translations, rotations, target, correspondence, source_root=source_root, target_root=target_root,
             leg_ratio=leg_ratio, source_ground=source_ground, target_ground=target_ground, source_pose=source_pose,
+            target_hanim=target_hanim, legs=legs, ground_frames=ground_frames,
         )
         new_translations, new_rotations = resample(new_translations, new_rotations, source_rate, target_rate)
         # Cleanup and contacts need the legs only: large skeletons (hands, face) skip the rest.
@@ -210,10 +239,24 @@ def retarget(source_path, target_path, output, options: RetargetOptions = Retarg
         report = {}
         if options.report:
             # The measurements need the final pose once more; without --report that pass is skipped.
-            _, after_positions = forward_kinematics(target.parents, new_rotations, new_translations)
+            after_rotations, after_positions = forward_kinematics(target.parents, new_rotations, new_translations)
             report = _measure(source, target, source_positions, before_positions, after_positions, source_feet, target_feet,
                               contacts, source_rate, target_rate, source_leg, target_leg, source_ground, leg_ratio,
                               correspondence, target_root)
+            source_track = Track(source, tuple(source_hanim), rotations, source_pose[0], source_positions, source_rate)
+            target_track = Track(target, tuple(target_hanim), new_rotations, after_rotations, after_positions, target_rate)
+            heights = _floor_heights(target_meshes(), bind_transforms(target_prim, target.joint_count), target, target_feet,
+                                     after_rotations, after_positions)
+            # The floor is where the rest pose stands: its lowest foot point (0 for most
+            # characters, 1 cm for the H-Anim references, below 0 for gizmo-footed test rigs).
+            rest = _floor_heights(target_meshes(), bind_transforms(target_prim, target.joint_count), target, target_feet,
+                                  *forward_kinematics(target.parents, target.rest_rotations[None], target.rest_translations[None]))
+            floor = 0.0 if rest is None else float(min((values[0] for values in rest.feet.values()), default=rest.lowest[0]))
+            plausibility = check_clip(source_track, target_track, correspondence.pairs, source_leg=source_leg,
+                                      target_leg=target_leg, heights=heights, contacts=contacts, floor=floor)
+            report["floor_m"] = floor
+            report["plausibility"] = plausibility.measurements
+            report["warnings"] = list(plausibility.warnings)
         report.update(clip=clip_prim.GetName(), frames=int(new_rotations.shape[0]), seconds_of_motion=new_rotations.shape[0] / target_rate,
                       solve_seconds=round(seconds, 4), leg_ratio=leg_ratio,
                       unmapped_target_joints=list(correspondence.unmapped_target),
@@ -222,6 +265,44 @@ def retarget(source_path, target_path, output, options: RetargetOptions = Retarg
 
     output = Path(output)
     return _write_output(target_asset, output, target, results, options, correspondence)
+
+
+def _floor_heights(meshes, bind, target, feet, world_rotations, world_positions) -> FloorHeights | None:
+    """Lowest skinned point per frame, overall and per foot, of ``meshes`` posed by the target's world pose.
+
+    A foot's vertices are those its ankle and the ankle's descendants carry
+    with half their weight or more. Frames are skinned a slice at a time,
+    which bounds the memory whatever the clip's length. None without meshes
+    or bind transforms.
+    """
+    if not meshes or bind is None:
+        return None
+    inverse_bind = np.linalg.inv(bind)
+    descendants = {side: [joint for joint in range(target.joint_count) if _below(target.parents, joint, chain[2])]
+                   for side, chain in feet.items()}
+    foot_vertices = [{side: np.flatnonzero(np.where(np.isin(mesh.joint_indices, joints), mesh.joint_weights, 0.0).sum(axis=1) >= 0.5)
+                      for side, joints in descendants.items()} for mesh in meshes]
+    frames_per_slice = max(1, (1 << 21) // max(1, sum(len(mesh.points) for mesh in meshes)))
+    parts = []
+    for start in range(0, world_rotations.shape[0], frames_per_slice):
+        frames = slice(start, start + frames_per_slice)
+        matrices = skinning_matrices(trs_matrices(world_positions[frames], world_rotations[frames]), inverse_bind)
+        pieces = [floor_heights(skin_points(mesh.points, mesh.joint_indices, mesh.joint_weights, matrices), vertices)
+                  for mesh, vertices in zip(meshes, foot_vertices)]
+        sides = {side for piece in pieces for side in piece.feet}
+        parts.append(FloorHeights(np.min([piece.lowest for piece in pieces], axis=0),
+                                  {side: np.min([piece.feet[side] for piece in pieces if side in piece.feet], axis=0)
+                                   for side in sides}))
+    return join_floor_heights(parts)
+
+
+def _below(parents: np.ndarray, joint: int, ancestor: int) -> bool:
+    """Whether ``joint`` is ``ancestor`` or below it."""
+    while joint >= 0:
+        if joint == ancestor:
+            return True
+        joint = parents[joint]
+    return False
 
 
 def _measure(source, target, source_positions, before, after, source_feet, target_feet, contacts, source_rate, target_rate,

@@ -63,16 +63,17 @@ from typing import Mapping
 
 import numpy as np
 
-from vrz_cli.errors import BadDataError, UsageError, output_exists_error
-from vrz_cli.io.atomic import atomic_output
+from vrz_cli.core.limits import check_frame_rate, check_joint_samples
+from vrz_cli.errors import BadDataError, UsageError
+from vrz_cli.io.atomic import atomic_output, output_lock
 from vrz_cli.speech.coarticulation import EMOTIONS, CoarticulationOptions, speech_curves, target_weights
 from vrz_cli.speech.engines import available_engines
-from vrz_cli.speech.align import align
 from vrz_cli.speech.tts import DEFAULT_MAX_CHUNK_CHARACTERS, Utterance, synthesize
 from vrz_cli.speech.visemes import VISEMES_15, FaceTargets, phone_class
 from vrz_cli.usd import speech as usd_speech
+from vrz_cli.usd.integument import bound_mesh_prims
 from vrz_cli.usd.skel import find_skeleton_prim
-from vrz_cli.usd.stage import Asset
+from vrz_cli.usd.stage import Asset, check_new_output
 
 logger = logging.getLogger(__name__)
 
@@ -86,6 +87,13 @@ _VOICE_FOR_SCRIPT = MappingProxyType({
     "GEORGIAN": "ka", "ARMENIAN": "hy",
 })
 _WHITESPACE_CONTROLS = frozenset("\t\n\r\f\v")
+DEFAULT_MAX_CHARACTERS = 20_000
+"""The longest text :func:`speech_sync` speaks in one run: about 20 minutes of speech.
+
+The audio (16-bit mono) and the weight samples grow with the text; 20,000
+characters are about 50 MB of audio at eSpeak's 22,050 Hz."""
+# English speech runs at about 1,000 characters (150–180 words) a minute.
+_CHARACTERS_PER_MINUTE = 1000
 
 
 @dataclass(frozen=True)
@@ -106,8 +114,10 @@ class SpeechSyncOptions:
     latency in seconds, listener distance in metres); its own
     ``frames_per_second`` is replaced by the one above. ``start_time_code``:
     the time code of the first weight frame (the audio starts after the
-    visual pre-roll, see the module docstring). ``force``: replace an
-    existing output folder.
+    visual pre-roll, see the module docstring). ``max_characters``: the
+    longest text spoken in one run (:data:`DEFAULT_MAX_CHARACTERS`), checked
+    before any synthesis. ``force``: replace an existing output folder (a
+    vrz asset only).
     """
 
     text: str
@@ -121,11 +131,16 @@ class SpeechSyncOptions:
     coarticulation: CoarticulationOptions = field(default_factory=CoarticulationOptions)
     start_time_code: float = 0.0
     max_chunk_characters: int = DEFAULT_MAX_CHUNK_CHARACTERS
+    max_characters: int = DEFAULT_MAX_CHARACTERS
     force: bool = False
 
     def __post_init__(self) -> None:
         if not isinstance(self.text, str):
             raise UsageError(f"text must be a string, got {type(self.text).__name__!r}")
+        if isinstance(self.max_characters, bool) or not isinstance(self.max_characters, int) or self.max_characters < 1:
+            raise UsageError(f"max_characters must be a positive integer, got {self.max_characters!r}",
+                             parameters=("max_characters",))
+        check_text_length(self.text, self.max_characters)
         if self.audio is None and self.engine not in available_engines():
             raise UsageError(f"engine must be one of {', '.join(available_engines())}, got {self.engine!r}",
                              parameters=("engine",))
@@ -135,12 +150,8 @@ class SpeechSyncOptions:
         if not (isinstance(self.emotion_intensity, (int, float)) and 0.0 <= self.emotion_intensity <= 1.0):
             raise UsageError(f"emotion_intensity must be in [0, 1], got {self.emotion_intensity!r}",
                              parameters=("emotion_intensity",))
-        if self.frames_per_second is not None and not (
-            isinstance(self.frames_per_second, (int, float)) and math.isfinite(self.frames_per_second)
-            and self.frames_per_second > 0
-        ):
-            raise UsageError(f"frames_per_second must be a positive number, got {self.frames_per_second!r}",
-                             parameters=("frames_per_second",))
+        if self.frames_per_second is not None:
+            check_frame_rate(self.frames_per_second)
         if not (isinstance(self.start_time_code, (int, float)) and math.isfinite(self.start_time_code)):
             raise UsageError(f"start_time_code must be a finite number, got {self.start_time_code!r}",
                              parameters=("start_time_code",))
@@ -198,14 +209,40 @@ class SpeechSyncResult:
 # --------------------------------------------------------------------------- text and speech
 
 
-def read_text_file(path: str | os.PathLike) -> str:
-    """The UTF-8 text of ``path`` (a byte-order mark is dropped)."""
+def check_text_length(text: str, max_characters: int = DEFAULT_MAX_CHARACTERS) -> None:
+    """Refuse a text longer than ``max_characters`` (before any synthesis: its audio would run to gigabytes)."""
+    if len(text) > max_characters:
+        minutes = max_characters / _CHARACTERS_PER_MINUTE
+        raise UsageError(f"the text has {len(text):,} characters; at most {max_characters:,} (max_characters, about"
+                         f" {minutes:.0f} minutes of speech) are spoken in one run: split it", parameters=("max_characters",))
+
+
+def read_text_file(path: str | os.PathLike, max_characters: int = DEFAULT_MAX_CHARACTERS) -> str:
+    """The UTF-8 text of the regular file ``path`` (a byte-order mark is dropped), at most ``max_characters`` long.
+
+    Only as many bytes are read as that many characters can take in UTF-8,
+    so a huge file (or a device) costs no memory.
+    """
+    import stat
+
     try:
-        payload = Path(path).read_bytes()
+        with open(path, "rb", buffering=0) as stream:
+            mode = os.fstat(stream.fileno()).st_mode
+            if not stat.S_ISREG(mode):
+                raise UsageError("the text file must be a regular file", where=path)
+            # UTF-8 takes at most 4 bytes a character, plus 3 for a byte-order mark.
+            limit = 4 * max_characters + 3
+            payload = stream.read(limit + 1)
     except FileNotFoundError:
         raise UsageError("text file not found", where=path) from None
+    except PermissionError:  # the caller's permission problem, exit 2 like any input we may not read
+        raise UsageError("cannot read the text file: permission denied", where=path) from None
     except OSError as error:
         raise BadDataError(f"cannot read the text file: {error.strerror}", where=path) from None
+    if len(payload) > limit:
+        raise UsageError(f"the text file has more than {max_characters:,} characters (max_characters, about"
+                         f" {max_characters / _CHARACTERS_PER_MINUTE:.0f} minutes of speech): split it",
+                         where=path, parameters=("max_characters",))
     try:
         return payload.decode("utf-8-sig")
     except UnicodeDecodeError as error:
@@ -268,6 +305,8 @@ def speak(options: SpeechSyncOptions) -> Utterance:
         raise UsageError(f"nothing to say: the text is empty ({text!r})")
     check_characters(text, RECORDED_ENGINE if options.audio is not None else options.engine, options.voice)
     if options.audio is not None:
+        from vrz_cli.speech.align import align  # only for recordings: text-to-speech runs never load the aligner
+
         utterance = align(options.audio, text)
     else:
         utterance = synthesize(text, options.engine, options.voice, max_chunk_characters=options.max_chunk_characters)
@@ -310,7 +349,7 @@ def _check_faces(asset: Asset, skel_prim, options: SpeechSyncOptions) -> None:
     """Refuse an asset no face of which can show visemes (unless a head is to be generated)."""
     if options.add_face or usd_speech.has_generated_face(asset.stage):
         return
-    faces = [usd_speech.face_targets(prim) for prim in usd_speech.bound_meshes(asset.stage, skel_prim)]
+    faces = [usd_speech.face_targets(prim) for prim in bound_mesh_prims(asset.stage, skel_prim)]
     if not any(face.has_visemes for face in faces):
         raise _no_targets_error(usd_speech.skeleton_path(skel_prim), faces, asset.root_path)
 
@@ -325,7 +364,13 @@ def write_speech(asset: Asset, utterance: Utterance, options: SpeechSyncOptions)
     started = time.perf_counter()
     skel_prim = find_skeleton_prim(asset)
     time_codes_per_second = asset.time_codes_per_second or 24.0
+    if options.frames_per_second is None:
+        check_frame_rate(time_codes_per_second, what="the asset's timeCodesPerSecond", where=asset.root_path,
+                         error=BadDataError)
     frames_per_second = float(options.frames_per_second or time_codes_per_second)
+    # Before the curves are sampled: frames × (visemes + emotion) weights.
+    check_joint_samples(math.ceil((utterance.duration + 1.0) * frames_per_second), len(VISEMES_15) + 8,
+                        "the speech animation", where=asset.root_path)
     coarticulation = replace(options.coarticulation, frames_per_second=frames_per_second)
     recorded = options.audio is not None
     audio_path = asset.folder / AUDIO_FILE
@@ -337,7 +382,7 @@ def write_speech(asset: Asset, utterance: Utterance, options: SpeechSyncOptions)
             stage = controller.stage
             had_face = usd_speech.has_generated_face(stage)
             usd_speech.clear_layer(controller.layer)
-            meshes = usd_speech.bound_meshes(stage, skel_prim)
+            meshes = bound_mesh_prims(stage, skel_prim)
             faces = [usd_speech.face_targets(prim) for prim in meshes]
             viseme_faces = [face for face in faces if face.has_visemes]
             added = False
@@ -427,8 +472,8 @@ def speech_sync(asset_path: str | os.PathLike, output: str | os.PathLike,
     source_root = Asset.resolve_root(asset_path)
     output = Path(output)
     in_place = _same_asset(source_root, output)
-    if not in_place and output.exists() and not options.force:
-        raise output_exists_error(output)
+    if not in_place:
+        check_new_output(output, options.force)
     source = Asset.open(source_root)
     # Fail on a face-less asset before spending time on speech.
     _check_faces(source, find_skeleton_prim(source), options)
@@ -436,7 +481,9 @@ def speech_sync(asset_path: str | os.PathLike, output: str | os.PathLike,
     utterance = speak(options)
     synthesized = time.perf_counter()
     if in_place:
-        result = write_speech(source, utterance, options)
+        # One writer at a time: a second in-place run is refused, not interleaved.
+        with output_lock(source_root.parent):
+            result = write_speech(source, utterance, options)
         source.close()
     else:
         source.close()

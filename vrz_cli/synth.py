@@ -23,23 +23,17 @@ from pathlib import Path
 
 import numpy as np
 
-from vrz_cli.build_graph import check_graph_output
-from vrz_cli.errors import UsageError
+from vrz_cli.core.limits import check_frame_rate, check_joint_samples
+from vrz_cli.errors import BadDataError, UsageError
 from vrz_cli.graph import MotionGraph, NavigationQuery, PoseQuery, StyleQuery, synthesize
-from vrz_cli.usd.graph_prim import has_clip, read_motion_graph, write_synthesis
+from vrz_cli.graph.search import STEP_SEARCH_OPTIONS as SEARCH_OPTIONS
+from vrz_cli.usd.graph_prim import check_graph_output, has_clip, read_motion_graph, write_synthesis
 from vrz_cli.usd.stage import Asset, StageSettings, make_identifier, motion_layer_format
 
 logger = logging.getLogger(__name__)
 
-__all__ = ["SEARCH_OPTIONS", "SynthOptions", "SynthResult", "synth", "start_node_for"]
+__all__ = ["SynthOptions", "SynthResult", "synth", "start_node_for"]
 
-SEARCH_OPTIONS = {"nodes_per_cell": 4}
-"""Search settings of ``synth`` and ``graph-eval``.
-
-Four nodes per (cell, heading) bin instead of the library's two: nodes of a
-dense graph lie a few centimetres apart, and with two the start bin fills
-before the search has left it.
-"""
 
 
 @dataclass(frozen=True)
@@ -165,8 +159,12 @@ def _query(graph: MotionGraph, options: SynthOptions):
     labels = sorted(set(graph.edge_labels.tolist()) - {""})
     if options.style not in labels:
         raise UsageError(f"no edges labelled {options.style!r} (labels: {', '.join(labels)})")
-    if not options.style_duration > 0.0:
+    if not (options.style_duration > 0.0 and math.isfinite(options.style_duration)):
         raise UsageError(f"style_duration must be positive, got {options.style_duration!r}", parameters=("style_duration",))
+    # The answer's frames are allocated at the graph's rate: bounded before the search.
+    rate = check_frame_rate(graph.frames_per_second, what="the graph's frame rate", error=BadDataError)
+    check_joint_samples(math.ceil(options.style_duration * rate) + 1, graph.clips[0].joint_count,
+                        f"a style clip of {options.style_duration:g} s", error=UsageError)
     return StyleQuery(options.style, float(options.style_duration)), f"style {options.style} for {options.style_duration:g} s"
 
 

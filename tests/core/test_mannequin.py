@@ -9,6 +9,8 @@ forward kinematics.
 from __future__ import annotations
 
 import re
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -18,8 +20,9 @@ from hypothesis import strategies as st
 
 from vrz_cli.core import quat
 from vrz_cli.errors import BadDataError, UsageError
-from vrz_cli.core.mannequin import SKIN_MODES, MannequinMesh, atlas_uvs, build_mannequin
+from vrz_cli.core.mannequin import SKIN_MODES, MannequinMesh, build_mannequin
 from vrz_cli.core.skeleton import Skeleton, forward_kinematics
+from vrz_cli.core.uv import CHART_PADDING
 
 CMU_BVH = Path("/work/shared/data/bvh/35_17.bvh")
 
@@ -647,26 +650,103 @@ def test_uvs_lie_in_the_unit_square_and_remapping_keeps_the_mesh(mode, cmu, cmu_
     assert len(mapped.triangles) == len(plain.triangles)
     for name in ("points", "normals", "joint_indices", "joint_weights", "piece_joint"):
         np.testing.assert_array_equal(getattr(mapped, name)[mapped.triangles], getattr(plain, name)[plain.triangles], name)
-    uv_corners = mapped.uvs[mapped.triangles]
-    first, second = uv_corners[:, 1] - uv_corners[:, 0], uv_corners[:, 2] - uv_corners[:, 0]
-    uv_area = 0.5 * np.abs(first[:, 0] * second[:, 1] - first[:, 1] * second[:, 0])
-    assert np.count_nonzero(uv_area > 0.0) > 0.99 * len(uv_area)
+    # Every triangle keeps a proper, unmirrored area in UV space.
+    assert np.all(uv_signed_areas(mapped) > 0.0)
     check_influences(mapped, skeleton.joint_count)
 
 
-def test_atlas_uvs_on_a_cube():
-    corners = np.array([[x, y, z] for x in (0.0, 1.0) for y in (0.0, 1.0) for z in (0.0, 1.0)])
-    faces = np.array(
-        [[0, 1, 3], [0, 3, 2], [4, 6, 7], [4, 7, 5], [0, 4, 5], [0, 5, 1],
-         [2, 3, 7], [2, 7, 6], [0, 2, 6], [0, 6, 4], [1, 5, 7], [1, 7, 3]]
-    )
-    mapping, triangles, uvs = atlas_uvs(corners, faces)
-    assert mapping.dtype == np.int64 and triangles.shape == faces.shape
-    np.testing.assert_array_equal(corners[mapping][triangles], corners[faces])
-    assert len(mapping) > len(corners)  # a cube cannot unfold without seams
-    assert uvs.shape == (len(mapping), 2) and uvs.min() >= 0.0 and uvs.max() <= 1.0
-    with pytest.raises(BadDataError, match="outside"):
-        atlas_uvs(corners, faces + 5)
+def uv_signed_areas(mesh: MannequinMesh) -> np.ndarray:
+    corners = mesh.uvs[mesh.triangles]
+    first, second = corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]
+    return 0.5 * (first[:, 0] * second[:, 1] - first[:, 1] * second[:, 0])
+
+
+def uv_charts(mesh: MannequinMesh) -> np.ndarray:
+    """(T,) chart of each triangle: the triangles' components connected through shared vertices."""
+    label = np.arange(len(mesh.points))
+    triangles = mesh.triangles
+    while True:
+        smallest = label[triangles].min(axis=1)
+        updated = label.copy()
+        np.minimum.at(updated, triangles.reshape(-1), np.repeat(smallest, 3))
+        updated = updated[updated]
+        if np.array_equal(updated, label):
+            return label[triangles[:, 0]]
+        label = updated
+
+
+@pytest.mark.parametrize("mode", SKIN_MODES)
+def test_uv_charts_are_one_per_piece_and_texel_density_is_even(mode, cmu):
+    skeleton, tips = cmu
+    mesh = build_mannequin(skeleton, mode=mode, tips=tips)
+    charts = uv_charts(mesh)
+    pieces = len(np.unique(mesh.piece_joint))
+    # One chart per capsule (several per joint with several children), and
+    # in stitched mode one more per strip.
+    assert pieces <= len(np.unique(charts)) <= 3 * pieces
+    density = uv_signed_areas(mesh) / triangle_areas(mesh.points, mesh.triangles)
+    relative = density / np.median(density)
+    # Capsules unroll keeping areas; only strips over bent joints stretch.
+    assert np.mean((relative > 0.5) & (relative < 2.0)) > 0.95
+    if mode == "rigid":
+        np.testing.assert_allclose(relative, 1.0, atol=0.05)
+    # Charts share one scale and fill a fair part of the square.
+    assert np.sum(uv_signed_areas(mesh)) > 0.35
+
+
+@pytest.mark.parametrize("mode", SKIN_MODES)
+def test_uv_charts_do_not_overlap(mode, cmu, chain_meshes):
+    skeleton, tips = cmu
+    for mesh in (build_mannequin(skeleton, mode=mode, tips=tips), build_mannequin(chain_skeleton(), mode=mode)):
+        charts = uv_charts(mesh)
+        # Chart boxes are apart by the packing gap, so charts cannot meet.
+        ids = np.unique(charts)
+        corners = mesh.uvs[mesh.triangles]
+        lower = np.array([corners[charts == chart].reshape(-1, 2).min(axis=0) for chart in ids])
+        upper = np.array([corners[charts == chart].reshape(-1, 2).max(axis=0) for chart in ids])
+        gap = 0.5 * CHART_PADDING
+        apart = (lower[:, None, :] >= upper[None, :, :] + gap) | (upper[:, None, :] + gap <= lower[None, :, :])
+        touching = ~np.any(apart, axis=2)
+        np.fill_diagonal(touching, False)
+        assert not np.any(touching)
+        # Inside a chart, no two triangles cover the same spot: sample a
+        # fine grid and count the triangles strictly containing each sample.
+        resolution = 1024
+        hits = np.zeros((resolution, resolution), dtype=np.int64)
+        for a, b, c in corners * resolution:
+            low = np.floor(np.minimum(np.minimum(a, b), c)).astype(int)
+            high = np.ceil(np.maximum(np.maximum(a, b), c)).astype(int)
+            xs, ys = np.meshgrid(np.arange(low[0], high[0]) + 0.5, np.arange(low[1], high[1]) + 0.5, indexing="ij")
+            edges = [(q[0] - p[0]) * (ys - p[1]) - (q[1] - p[1]) * (xs - p[0]) for p, q in ((b, c), (c, a), (a, b))]
+            # Either winding: a chart folded over itself has mirrored triangles.
+            inside = ((edges[0] > 1e-9) & (edges[1] > 1e-9) & (edges[2] > 1e-9)) | (
+                (edges[0] < -1e-9) & (edges[1] < -1e-9) & (edges[2] < -1e-9)
+            )
+            hits[(xs[inside] - 0.5).astype(int), (ys[inside] - 0.5).astype(int)] += 1
+        assert hits.max() == 1
+
+
+def test_uvs_come_without_xatlas_even_for_thousands_of_joints():
+    script = """
+import sys
+import numpy as np
+from vrz_cli.core import quat
+from vrz_cli.core.mannequin import build_mannequin
+from vrz_cli.core.skeleton import Skeleton
+count = 4095
+parents = np.array([-1] + [(joint - 1) // 2 for joint in range(1, count)])
+offsets = np.random.default_rng(0).normal(size=(count, 3))
+offsets[0] = 0.0
+skeleton = Skeleton(tuple(f"j{joint}" for joint in range(count)), parents, offsets, quat.identity((count,)))
+mesh = build_mannequin(skeleton, mode="smooth")
+assert mesh.uvs.shape == (len(mesh.points), 2) and mesh.uvs.min() >= 0.0 and mesh.uvs.max() <= 1.0
+print("xatlas" in sys.modules, len(mesh.points))
+"""
+    completed = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
+    assert completed.returncode == 0, completed.stderr
+    imported, vertices = completed.stdout.split()
+    assert imported == "False"
+    assert int(vertices) > 4095 * 100
 
 
 # --- errors -----------------------------------------------------------------

@@ -20,7 +20,8 @@ def test_valid_identifier_examples(text, expected):
 @settings(max_examples=500, deadline=None)
 @given(st.text(max_size=12))
 def test_valid_identifier_matches_openusd(text):
-    Tf = pytest.importorskip("pxr.Tf")
+    from pxr import Tf  # usd-core is a dependency, never a reason to skip
+
     assert valid_identifier(text) == Tf.MakeValidIdentifier(text)
 
 

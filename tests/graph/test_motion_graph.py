@@ -349,6 +349,7 @@ def test_merging_keeps_one_of_proximal_duplicates(walks):
             key = (int(wide.node_clips[edge.source]), int(wide.node_clips[edge.target]))
             starts.setdefault(key, []).append((int(wide.node_frames[edge.source]), int(wide.node_frames[edge.target])))
     rate = walks[0].frames_per_second
+    assert any(len(pairs) > 1 for pairs in starts.values()), "some clip pair has two transitions to compare"
     for pairs in starts.values():
         for first in range(len(pairs)):
             for second in range(first + 1, len(pairs)):

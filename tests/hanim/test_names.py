@@ -142,9 +142,9 @@ def test_joint_loa_is_the_lowest_table_and_agrees_with_the_tags():
 
 
 def test_generated_data_matches_the_reference_tables():
-    source = REFERENCE / "hanim-2.0-hierarchy.md"
-    if not source.exists():
-        pytest.skip(f"{source} not available")
+    from support.tools import require_data
+
+    source = require_data(REFERENCE / "hanim-2.0-hierarchy.md")
     spec = importlib.util.spec_from_file_location("gen_hanim_tables", REPO / "tools" / "gen_hanim_tables.py")
     generator = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(generator)

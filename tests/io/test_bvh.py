@@ -745,4 +745,4 @@ def test_end_sites_accept_pairs():
     site = parse_bvh(text).end_sites[0]
     assert isinstance(site, BvhEndSite) and site.parent == 0
     np.testing.assert_allclose(site.offset, [0, 2, 0])
-    assert bvh.MAX_JOINTS == 65_536
+    assert bvh.MAX_JOINTS == 4_096

@@ -156,7 +156,7 @@ def test_deep_nesting_is_rejected_without_recursion(lenient):
 
 
 def test_deep_nesting_below_the_limit_parses():
-    depth = 20_000
+    depth = MAX_JOINTS - 1
     text = (
         "HIERARCHY\nROOT r\n{\nOFFSET 0 0 0\nCHANNELS 1 Zrotation\n"
         + "JOINT j\n{\nOFFSET 0 1 0\nCHANNELS 1 Xrotation\n" * depth

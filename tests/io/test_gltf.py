@@ -13,11 +13,12 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from support.gltf_tools import ToolUnavailable, assert_valid_glb, tinygltf_executable, tinygltf_load
+from support.gltf_tools import assert_valid_glb, tinygltf_load
+from support.tools import require_data, require_tool
 from vrz_cli.errors import BadDataError, ParseError, UsageError, ValidationError
 from vrz_cli.io.gltf.read import accessor_array, document_from_bytes, read_glb, read_gltf
 from vrz_cli.io.gltf.write import ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER, GltfBuilder, dumps_json, encode_glb
-from vrz_cli.io.gltf.validator import ValidatorUnavailableError, find_validator_package, validate_gltf
+from vrz_cli.io.gltf.validator import ValidatorUnavailableError, validate_gltf
 
 DATA_ROOT = Path(os.environ.get("VRZ_TEST_DATA", "/work/shared/data")) / "gltf"
 KHRONOS = DATA_ROOT / "khronos"
@@ -77,7 +78,7 @@ def build_sample() -> tuple[GltfBuilder, dict[int, np.ndarray]]:
     bend = np.zeros_like(positions)
     bend[6:, 2] = 0.25
     widen_target = accessor(widen, target=ARRAY_BUFFER)
-    bend_target = builder.add_sparse_accessor(bend, target=ARRAY_BUFFER)
+    bend_target = builder.add_accessor(bend, sparse=True, target=ARRAY_BUFFER)
     expected[bend_target] = bend
 
     image = builder.add_image_png(png_rgba(4, 4), "pattern")
@@ -144,20 +145,14 @@ def sample_glb(sample, tmp_path_factory) -> Path:
     return builder.write_glb(tmp_path_factory.mktemp("glb") / "sample.glb")
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture()
 def validator_available() -> None:
-    try:
-        find_validator_package()
-    except ValidatorUnavailableError as error:
-        pytest.skip(str(error))
+    require_tool("gltf-validator")
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture()
 def tinygltf_available() -> None:
-    try:
-        tinygltf_executable()
-    except ToolUnavailable as error:
-        pytest.skip(str(error))
+    require_tool("tinygltf")
 
 
 def glb_chunks(glb: bytes) -> list[tuple[int, int, bytes]]:
@@ -212,9 +207,7 @@ def test_validator_rejects_bytes_that_are_not_gltf(validator_available):
 
 
 def test_validator_resolves_external_buffers_beside_the_file(validator_available, tmp_path):
-    source = KHRONOS / "AnimatedMorphSphere" / "AnimatedMorphSphere.gltf"
-    if not source.is_file():
-        pytest.skip(f"{source} not present")
+    source = require_data(KHRONOS / "AnimatedMorphSphere" / "AnimatedMorphSphere.gltf")
     report = validate_gltf(source)
     assert report.errors == 0
     resources = report.raw["info"]["resources"]
@@ -382,12 +375,18 @@ def test_sparse_accessor_with_dense_base_round_trips():
     base = np.arange(30, dtype=np.float32).reshape(10, 3)
     values = base.copy()
     values[[2, 7]] = [[-1, -2, -3], [9, 9, 9]]
-    index = builder.add_sparse_accessor(values, base=base, min_max=True)
+    index = builder.add_accessor(values, sparse=True, base=base, min_max=True)
     accessor = builder.to_json()["accessors"][index]
     assert accessor["sparse"]["count"] == 2
     assert accessor["min"] == [-1.0, -2.0, -3.0]
     doc = document_from_bytes(builder.to_glb())
     assert np.array_equal(accessor_array(doc, index), values)
+
+
+def test_a_base_without_sparse_is_refused():
+    builder = GltfBuilder()
+    with pytest.raises(UsageError, match="sparse=True"):
+        builder.add_accessor(np.zeros((2, 3), np.float32), base=np.ones((2, 3), np.float32))
 
 
 def test_padded_vertex_attribute_gets_a_stride():
@@ -684,9 +683,7 @@ REAL_FILES = {
 
 @pytest.mark.parametrize("relative", sorted(REAL_FILES))
 def test_real_files_decode_every_accessor(relative):
-    path = KHRONOS / relative
-    if not path.is_file():
-        pytest.skip(f"{path} not present")
+    path = require_data(KHRONOS / relative)
     vertex_count, joint_counts, animation_count, target_counts = REAL_FILES[relative]
     doc = read_gltf(path)
     document = doc.json
@@ -710,9 +707,7 @@ def test_real_files_decode_every_accessor(relative):
 
 @pytest.mark.parametrize("relative", sorted(REAL_FILES))
 def test_real_files_agree_with_tinygltf(relative, tinygltf_available):
-    path = KHRONOS / relative
-    if not path.is_file():
-        pytest.skip(f"{path} not present")
+    path = require_data(KHRONOS / relative)
     counts = tinygltf_load(path)
     document = read_gltf(path).json
     assert counts["accessors"] == len(document["accessors"])
@@ -722,9 +717,8 @@ def test_real_files_agree_with_tinygltf(relative, tinygltf_available):
 
 
 def test_data_uri_and_external_buffers_are_loaded():
-    simple, sphere = KHRONOS / "SimpleMorph.gltf", KHRONOS / "AnimatedMorphSphere" / "AnimatedMorphSphere.gltf"
-    if not (simple.is_file() and sphere.is_file()):
-        pytest.skip("Khronos sample files not present")
+    simple = require_data(KHRONOS / "SimpleMorph.gltf")
+    sphere = require_data(KHRONOS / "AnimatedMorphSphere" / "AnimatedMorphSphere.gltf")
     embedded = read_gltf(simple)
     assert embedded.json["buffers"][0]["uri"].startswith("data:")
     assert all(len(buffer) >= declared["byteLength"] for buffer, declared in zip(embedded.buffers, embedded.json["buffers"]))
@@ -733,9 +727,7 @@ def test_data_uri_and_external_buffers_are_loaded():
 
 
 def test_meshopt_file_reads_but_refuses_compressed_accessors():
-    path = DATA_ROOT / "valid" / "Asian_F_1_Casual.glb"
-    if not path.is_file():
-        pytest.skip(f"{path} not present")
+    path = require_data(DATA_ROOT / "valid" / "Asian_F_1_Casual.glb")
     doc = read_gltf(path)
     assert "EXT_meshopt_compression" in doc.json["extensionsRequired"]
     compressed = next(

@@ -9,13 +9,13 @@ Three kinds of evidence:
   a small independent encoder written here from the bitstream description
   (literal and 8-bit groups, all three v1 channel modes);
 * where the PyPI ``meshopt`` binding of meshoptimizer is installed, its
-  reference encoder and decoder on random data (skipped otherwise).
+  reference encoder and decoder on random data (skipped otherwise, failed
+  in CI: see ``support.tools``).
 """
 
 from __future__ import annotations
 
 import copy
-import importlib.util
 import os
 import time
 from pathlib import Path
@@ -25,6 +25,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from support.tools import requires_tool
 from vrz_cli.io.gltf import meshopt, quantization
 from vrz_cli.errors import ParseError
 from vrz_cli.io.gltf.read import GltfDocument, accessor_array, read_gltf
@@ -495,8 +496,7 @@ def test_quantized_avatar_needs_its_inverse_bind_matrices(decoded):
 # Against the reference implementation (PyPI ``meshopt``), when installed
 
 
-HAVE_REFERENCE = importlib.util.find_spec("meshopt") is not None
-needs_reference = pytest.mark.skipif(not HAVE_REFERENCE, reason="the meshoptimizer binding 'meshopt' (PyPI) is not installed")
+needs_reference = requires_tool("meshopt")
 
 
 def reference():

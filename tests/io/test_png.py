@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import numpy as np
-import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
@@ -23,7 +22,8 @@ def test_png_round_trips_and_is_deterministic(image, tmp_path_factory):
 
 
 def test_png_decodes_with_openimageio(tmp_path):
-    oiio = pytest.importorskip("OpenImageIO")
+    import OpenImageIO as oiio  # a dependency of vrz, never a reason to skip
+
     image = heat_map(np.array([[0.0, 0.5], [1.0, 3.0]]), 1.0, cell_pixels=4)
     write_png(tmp_path / "map.png", image)
     decoded = oiio.ImageBuf(str(tmp_path / "map.png")).get_pixels(oiio.UINT8)

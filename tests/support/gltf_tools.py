@@ -6,8 +6,9 @@
 tinygltf load, and returns both results.
 
 :class:`ToolUnavailable` is raised only when a tool is truly absent (no
-compiler, no ``tiny_gltf.h``, no Node or npm package), so tests may skip on
-it and on nothing else.
+compiler, no ``tiny_gltf.h``). ``assert_valid_glb`` asks
+:func:`support.tools.require_tool` for both tools first, so every test that
+checks a GLB skips (or, in CI, fails) alike when one is missing.
 """
 
 from __future__ import annotations
@@ -23,7 +24,7 @@ from pathlib import Path
 from typing import Any
 
 from vrz_cli.errors import ExternalToolError, ValidationError
-from vrz_cli.io.gltf.validator import ValidatorReport, ValidatorUnavailableError, validate_gltf
+from vrz_cli.io.gltf.validator import ValidatorReport, validate_gltf
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
 LOADER_SOURCE = Path(__file__).resolve().parent / "tinygltf_load.cpp"
@@ -100,12 +101,13 @@ def assert_valid_glb(path: str | os.PathLike) -> tuple[ValidatorReport, dict[str
     """Require 0 Khronos validator errors and a clean tinygltf load of ``path``.
 
     Validator warnings are surfaced with :func:`warnings.warn`. Returns the
-    validator report and the tinygltf counts.
+    validator report and the tinygltf counts. Skips the test (fails it in CI)
+    when the validator or tinygltf is missing.
     """
-    try:
-        report = validate_gltf(path)
-    except ValidatorUnavailableError as error:
-        raise ToolUnavailable(str(error)) from None
+    from support.tools import require_tool
+
+    require_tool("gltf-validator", "tinygltf")
+    report = validate_gltf(path)
     if report.errors:
         listed = "\n".join(str(message) for message in report.messages if message.severity == "error")
         raise AssertionError(f"glTF-Validator found {report.errors} errors in {os.fspath(path)}:\n{listed}")

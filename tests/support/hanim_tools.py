@@ -5,8 +5,6 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-import pytest
-
 from vrz_cli import hanim
 
 EXPECTED_COUNTS = {0: 1, 1: 18, 2: 71, 3: 94, 4: 146}
@@ -55,9 +53,10 @@ def bvh_hierarchy(path: Path) -> tuple[list[str], list[int]]:
 
 
 def require(path: Path) -> Path:
-    if not path.exists():
-        pytest.skip(f"test data {path} not available")
-    return path
+    """``path``; a missing test data file fails the test (see ``support.tools``: data never skip)."""
+    from support.tools import require_data
+
+    return require_data(path)
 
 
 def table_parents(loa: int) -> dict[str, str | None]:

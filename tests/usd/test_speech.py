@@ -11,6 +11,7 @@ from vrz_cli.core.skeleton import Skeleton
 from vrz_cli.errors import BadDataError
 from vrz_cli.speech.visemes import VISEMES_15
 from vrz_cli.usd import speech as usd_speech
+from vrz_cli.usd.integument import bound_mesh_prims
 from vrz_cli.usd.skel import write_skeleton
 
 
@@ -32,12 +33,26 @@ def stage():
 
 def test_bound_meshes_and_their_targets(stage):
     skel_prim = stage.GetPrimAtPath("/Hero/Skeleton")
-    meshes = usd_speech.bound_meshes(stage, skel_prim)
+    meshes = bound_mesh_prims(stage, skel_prim)
     assert [str(prim.GetPath()) for prim in meshes] == ["/Hero/Face"]
     face = usd_speech.face_targets(meshes[0])
     assert face.blend_shapes == ("jawOpen", "mouthClose") and not face.authored and not face.generated
     assert set(face.mapping) == set(VISEMES_15)
     assert not usd_speech.has_generated_face(stage)
+
+
+def test_bound_meshes_follow_inherited_bindings_only_to_their_skeleton(stage):
+    """A mesh without its own ``skel:skeleton`` is bound through an ancestor's; a mesh of another skeleton is not ours."""
+    group = UsdGeom.Xform.Define(stage, "/Hero/Group")
+    UsdSkel.BindingAPI.Apply(group.GetPrim()).CreateSkeletonRel().SetTargets([Sdf.Path("/Hero/Skeleton")])
+    UsdSkel.BindingAPI.Apply(UsdGeom.Mesh.Define(stage, "/Hero/Group/Body").GetPrim())
+    write_skeleton(stage, "/Hero/Other", Skeleton(("root",), np.array([-1]), np.zeros((1, 3)), np.array([[0.0, 0.0, 0.0, 1.0]])))
+    other = UsdSkel.BindingAPI.Apply(UsdGeom.Mesh.Define(stage, "/Hero/Prop").GetPrim())
+    other.CreateSkeletonRel().SetTargets([Sdf.Path("/Hero/Other")])
+    UsdGeom.Mesh.Define(stage, "/Hero/Unbound")
+    meshes = bound_mesh_prims(stage, stage.GetPrimAtPath("/Hero/Skeleton"))
+    assert [str(prim.GetPath()) for prim in meshes] == ["/Hero/Face", "/Hero/Group/Body"]
+    assert [str(prim.GetPath()) for prim in bound_mesh_prims(stage, stage.GetPrimAtPath("/Hero/Other"))] == ["/Hero/Prop"]
 
 
 def test_a_viseme_set_reads_back_as_written(stage):

@@ -54,12 +54,15 @@ import numpy as np
 
 from vrz_cli.core import quat
 from vrz_cli.core.mesh import SkinnedMesh
-from vrz_cli.errors import BadDataError, UsageError
 from vrz_cli.core.skeleton import Skeleton, forward_kinematics
+from vrz_cli.core.uv import pack_charts, split_corners
+from vrz_cli.errors import BadDataError, UsageError
 
 _LOG = logging.getLogger(__name__)
 
 SKIN_MODES = ("rigid", "stitched", "smooth")
+# The mode the steps that generate a mannequin use unless told otherwise.
+DEFAULT_SKIN_MODE = "smooth"
 
 _AXIS_INDEX = {"X": 0, "Y": 1, "Z": 2}
 # The figure's front for each up axis: +Z for Y-up (glTF, BVH), -Y for Z-up.
@@ -102,11 +105,6 @@ _NUB_RADIUS = 0.6
 _MIN_AREA = 1e-9
 
 
-# The mannequin is untextured: a coarse atlas packs twice as fast and is plenty
-# for painting or baking onto later.
-_MANNEQUIN_ATLAS_TEXELS = 256
-
-
 MANNEQUIN_PRIM = "Mannequin"
 # Light grey, linear RGB: neutral under any viewer's default light.
 MANNEQUIN_COLOR = (0.72, 0.72, 0.76)
@@ -122,7 +120,8 @@ class MannequinMesh(SkinnedMesh):
     ``joint_indices`` (V, 4) int64 and ``joint_weights`` (V, 4) float64 hold
     up to four influences per vertex sorted by weight, heaviest first; unused
     slots are joint 0 with weight 0 and every row sums to 1. ``uvs`` (V, 2) in
-    [0, 1] come from xatlas, or are ``None`` when not asked for.
+    [0, 1], or ``None`` when not asked for, give every piece a chart of its
+    own (see :func:`build_mannequin`).
     ``piece_joint`` (V,) int64 names the joint whose piece each vertex belongs
     to (for a strip vertex: the piece of the ring it was copied from).
     ``mode`` is one of :data:`SKIN_MODES`.
@@ -177,8 +176,16 @@ def build_mannequin(
     its size and to find the head. ``segments_around`` is the number of
     vertices on every ring. ``blend_zone`` is the half-width of the smooth
     blend around each joint as a fraction of each bone's length (0 < x <= 0.5).
-    With ``with_uvs`` xatlas lays out UVs and every per-vertex array is
-    remapped through its vertex mapping (seams duplicate vertices).
+    With ``with_uvs`` every capsule (with, in ``smooth`` mode, the strip
+    below its first ring; in ``stitched`` mode every strip on its own) is
+    unrolled into a chart of its own: ``u`` runs around the bone, ``v`` along
+    its profile from the start pole to the end pole, each ring as wide as its
+    circumference, so areas keep their size (a sinusoidal projection). The
+    charts are packed into the unit square at one scale by
+    :func:`vrz_cli.core.uv.pack_charts`. Each chart is cut along ring
+    vertex 0, and vertices shared by two charts or on the cut are copied, so
+    every per-vertex array is remapped; normals are computed before the
+    copies, so seams do not show in shading.
 
     Raises :class:`UsageError` for bad options and :class:`BadDataError` for a
     skeleton or tips that cannot be meshed.
@@ -217,8 +224,9 @@ def build_mannequin(
     geometry = _capsule_geometry(
         bones, lengths, directions, first_axes, second_axes, proximal_radii, distal_radii, int(segments_around), mode
     )
-    points, vertex_bone, vertex_axial, fallback_normals, triangles = geometry
-    triangles = _drop_degenerate(points, triangles, size)
+    points, vertex_bone, vertex_axial, fallback_normals, triangles, corner_chart, corner_uv, corner_seam = geometry
+    keep = _non_degenerate(points, triangles, size)
+    triangles, corner_chart, corner_uv, corner_seam = triangles[keep], corner_chart[keep], corner_uv[keep], corner_seam[keep]
     points, vertex_bone, vertex_axial, fallback_normals, triangles = _compact(
         points, vertex_bone, vertex_axial, fallback_normals, triangles
     )
@@ -236,7 +244,11 @@ def build_mannequin(
 
     uvs = None
     if with_uvs:
-        mapping, triangles, uvs = atlas_uvs(points, triangles, resolution=_MANNEQUIN_ATLAS_TEXELS)
+        corner_charts = np.broadcast_to(corner_chart[:, None], triangles.shape)
+        mapping, triangles, first_corner = split_corners(triangles, corner_charts, corner_seam)
+        # A chart's extremes are vertices, so packing one corner per new
+        # vertex gives the same layout as packing them all.
+        uvs = pack_charts(corner_charts.reshape(-1)[first_corner], corner_uv.reshape(-1, 2)[first_corner])
         points, normals = points[mapping], normals[mapping]
         joint_indices, joint_weights = joint_indices[mapping], joint_weights[mapping]
         piece_joint = piece_joint[mapping]
@@ -253,43 +265,6 @@ def build_mannequin(
         piece_joint=np.ascontiguousarray(piece_joint, dtype=np.int64),
         mode=mode,
     )
-
-
-def atlas_uvs(points: np.ndarray, triangles: np.ndarray, *, resolution: int | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """UV-unwrap a triangle mesh with xatlas.
-
-    ``points`` (V, 3) in any units, ``triangles`` (T, 3) vertex indices.
-    Returns ``(vertex_mapping (V',) int64, new_triangles (T, 3) int64,
-    uvs (V', 2) float64)``: new vertex ``i`` is a copy of old vertex
-    ``vertex_mapping[i]`` (seams split vertices), ``new_triangles[t]`` is
-    triangle ``t`` in the same order, and ``uvs`` are xatlas' atlas
-    coordinates divided by the atlas size, so they lie in [0, 1].
-    ``resolution`` caps the packed atlas size in texels (xatlas' default
-    packs finer and takes about twice as long).
-    """
-    import xatlas
-
-    points = np.asarray(points, dtype=np.float64)
-    triangles = np.asarray(triangles)
-    if triangles.size and (triangles.min() < 0 or triangles.max() >= len(points)):
-        raise BadDataError(f"triangle indices outside 0..{len(points) - 1}: {triangles.min()!r}..{triangles.max()!r}")
-    if not np.all(np.isfinite(points)):
-        raise BadDataError("mesh points are not finite; cannot unwrap UVs")
-    # UVs do not depend on scale, and xatlas works in float32: unwrap a copy
-    # centred in a unit box so huge or tiny models neither overflow nor
-    # underflow (xatlas loops forever on such input).
-    centre = 0.5 * (points.max(axis=0) + points.min(axis=0)) if len(points) else np.zeros(3)
-    extent = float(np.ptp(points, axis=0).max()) if len(points) else 0.0
-    unit_points = (points - centre) / (extent if extent > 0 else 1.0)
-    atlas = xatlas.Atlas()
-    atlas.add_mesh(np.ascontiguousarray(unit_points, dtype=np.float32), np.ascontiguousarray(triangles, dtype=np.uint32))
-    pack_options = xatlas.PackOptions()
-    if resolution is not None:
-        pack_options.resolution = int(resolution)
-    atlas.generate(xatlas.ChartOptions(), pack_options)
-    mapping, new_triangles, uvs = atlas[0]
-    uvs = np.clip(np.asarray(uvs, dtype=np.float64), 0.0, 1.0)
-    return np.asarray(mapping, dtype=np.int64), np.asarray(new_triangles, dtype=np.int64), uvs
 
 
 def _tip_positions(
@@ -486,12 +461,26 @@ def _ring_frames(
     root_like = (bones.parent_bone < 0) & (bones.sibling_anchor < 0)
     along_forward = np.abs(directions @ forward) >= 0.9
     first[root_like] = np.where(along_forward[root_like, None], up, forward)
-    for bone in range(bone_count):
-        parent, anchor = bones.parent_bone[bone], bones.sibling_anchor[bone]
-        if parent >= 0:
-            first[bone] = quat.rotate(quat.between_vectors(directions[parent], directions[bone]), first[parent])
-        elif anchor >= 0:
-            first[bone] = quat.rotate(quat.between_vectors(-directions[anchor], directions[bone]), first[anchor])
+    # Each bone takes its axis from a source bone (its parent, or its
+    # anchor walked backwards) by a rotation known up front; the axes are
+    # then carried over one tree level at a time, all bones of a level at once.
+    source = np.where(bones.parent_bone >= 0, bones.parent_bone, bones.sibling_anchor)
+    has_source = source >= 0
+    source_directions = np.where((bones.parent_bone >= 0)[:, None], 1.0, -1.0) * directions[np.maximum(source, 0)]
+    carry = quat.between_vectors(source_directions, directions)
+    # Anchors are root-like, and parent bones come first: one pass in bone
+    # order gives every bone its level.
+    level = [0] * bone_count
+    for bone, origin in enumerate(source.tolist()):
+        if origin >= 0:
+            level[bone] = level[origin] + 1
+    level_array = np.asarray(level, dtype=np.int64)
+    order = np.argsort(level_array, kind="stable")
+    bounds = np.searchsorted(level_array[order], np.arange(1, int(level_array.max(initial=0)) + 2))
+    for start, stop in zip(bounds[:-1].tolist(), bounds[1:].tolist()):
+        members = order[start:stop]
+        members = members[has_source[members]]
+        first[members] = quat.rotate(carry[members], first[source[members]])
     first -= np.sum(first * directions, axis=1, keepdims=True) * directions
     first /= np.linalg.norm(first, axis=1, keepdims=True)
     second = np.cross(directions, first)
@@ -508,12 +497,16 @@ def _capsule_geometry(
     distal_radii: np.ndarray,
     segments: int,
     mode: str,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+) -> tuple[np.ndarray, ...]:
     """Capsules (and strips) for all bones from one template.
 
     Returns ``(points (V, 3), vertex_bone (V,), vertex_axial (V,), normals
-    (V, 3), triangles (T, 3))``; ``vertex_axial`` is each vertex's distance
-    along its bone from the bone's proximal joint, in skeleton units.
+    (V, 3), triangles (T, 3), corner_chart (T,), corner_uv (T, 3, 2),
+    corner_seam (T, 3))``; ``vertex_axial`` is each vertex's distance along
+    its bone from the bone's proximal joint, in skeleton units. The corner
+    arrays place every triangle in a UV chart (see :func:`build_mannequin`):
+    its chart, its corners' chart coordinates in skeleton units, and whether
+    a corner lies on the far side of the chart's cut.
     """
     bone_count = bones.count
     cap_rings = len(_CAP_LATITUDES)
@@ -582,10 +575,32 @@ def _capsule_geometry(
     ).reshape(-1)
     vertex_bone = np.repeat(np.arange(bone_count), per_bone)
 
-    template, template_part = _capsule_template(ring_count, segments, cap_rings)
+    template, template_part, template_profile, template_column = _capsule_template(ring_count, segments, cap_rings)
     offsets = (np.arange(bone_count) * per_bone)[:, None, None]
     capsule_triangles = template[None] + offsets
     keep = np.ones((bone_count, len(template)), dtype=bool)
+
+    # Charts: the profile from start pole to end pole, unrolled. ``v`` is arc
+    # length along it; a ring spans ``u`` as wide as its polygon's perimeter,
+    # centred, so every band keeps its area (a sinusoidal projection).
+    profile_axial = np.concatenate(((gaps - proximal_caps)[:, None], ring_axial, (lengths - gaps + distal_caps)[:, None]), axis=1)
+    profile_radius = np.concatenate((np.zeros((bone_count, 1)), ring_radius, np.zeros((bone_count, 1))), axis=1)
+    profile_arc = np.concatenate(
+        (np.zeros((bone_count, 1)), np.cumsum(np.hypot(np.diff(profile_axial, axis=1), np.diff(profile_radius, axis=1)), axis=1)),
+        axis=1,
+    )
+    chord = 2.0 * np.sin(np.pi / segments)
+    profile_edge = chord * profile_radius
+    bone_rows = np.arange(bone_count)[:, None, None]
+    capsule_uv = np.stack(
+        (
+            (template_column[None] - 0.5 * segments) * profile_edge[bone_rows, template_profile[None]],
+            profile_arc[bone_rows, template_profile[None]],
+        ),
+        axis=-1,
+    )
+    capsule_chart = np.broadcast_to(np.arange(bone_count)[:, None], keep.shape)
+    capsule_seam = np.broadcast_to(template_column[None] == segments, capsule_triangles.shape)
 
     ring_offsets = np.arange(segments)
     first_body_ring = cap_rings * segments
@@ -611,7 +626,35 @@ def _capsule_geometry(
         keep[np.ix_(parents, template_part == 2)] = False
         keep[np.ix_(anchors, template_part == 0)] = False
     triangles = [capsule_triangles[keep]]
+    corner_chart = [capsule_chart[keep]]
+    corner_uv = [capsule_uv[keep]]
+    corner_seam = [capsule_seam[keep]]
     if mode != "rigid" and len(strip_tops):
+        # A strip's chart is a band as long as its rings are apart on
+        # average. In smooth mode it hangs below its upper bone's first ring
+        # in that bone's chart (the start cap it replaces left room there);
+        # stitched strips have vertices of their own and charts of their own.
+        strip_count = len(strip_tops)
+        band_rows, band_columns = _band_grid(segments)
+        spacing = np.maximum(np.mean(np.linalg.norm(points[upper] - points[lower], axis=2), axis=1), 1e-12)
+        ring_edges = chord * np.stack(
+            (
+                np.concatenate((ring_radius[parents, cap_rings + body_rings - 1], ring_radius[anchors, cap_rings])),
+                ring_radius[strip_tops, cap_rings],
+            ),
+            axis=1,
+        )
+        if mode == "smooth":
+            top_v = profile_arc[strip_tops, cap_rings + 1]
+            strip_chart = strip_tops
+        else:
+            top_v = spacing
+            strip_chart = bone_count + np.arange(strip_count)
+        row_v = np.stack((top_v - spacing, top_v), axis=1)
+        strip_uv = np.stack(((band_columns[None] - 0.5 * segments) * ring_edges[:, band_rows], row_v[:, band_rows]), axis=-1)
+        corner_chart.append(np.repeat(strip_chart, len(band_rows)))
+        corner_uv.append(strip_uv.reshape(-1, 3, 2))
+        corner_seam.append(np.broadcast_to(band_columns[None] == segments, (strip_count, *band_rows.shape)).reshape(-1, 3))
         if mode == "stitched":
             # The strip gets its own copies of both rings: they keep the rigid
             # binding of their piece, but need normals of their own.
@@ -625,7 +668,16 @@ def _capsule_geometry(
             lower = strip_starts[:, None] + ring_offsets[None, :]
             upper = lower + segments
         triangles.append(_band(lower, upper).reshape(-1, 3))
-    return points, vertex_bone, vertex_axial, fallback_normals, np.concatenate(triangles).astype(np.int64)
+    return (
+        points,
+        vertex_bone,
+        vertex_axial,
+        fallback_normals,
+        np.concatenate(triangles).astype(np.int64),
+        np.concatenate(corner_chart).astype(np.int64),
+        np.concatenate(corner_uv),
+        np.concatenate(corner_seam),
+    )
 
 
 def _band(lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
@@ -641,11 +693,32 @@ def _band(lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
     return np.concatenate((first, second), axis=-2)
 
 
-def _capsule_template(ring_count: int, segments: int, cap_rings: int) -> tuple[np.ndarray, np.ndarray]:
-    """Triangles of one capsule in local vertex indices, and the part of each.
+def _band_grid(segments: int) -> tuple[np.ndarray, np.ndarray]:
+    """Where the corners of :func:`_band`'s triangles sit on the unrolled band.
+
+    Returns ``(rows, columns)``, both (2·segments, 3): the row of each corner
+    (0 lower ring, 1 upper ring) and its column 0..segments, where the last
+    quad closes the ring at column ``segments`` rather than back at 0.
+    """
+    columns = np.arange(segments)
+    rows = _band(np.zeros(segments, dtype=np.int64), np.ones(segments, dtype=np.int64))
+    return rows, _unwrapped(_band(columns, columns), segments)
+
+
+def _unwrapped(columns: np.ndarray, segments: int) -> np.ndarray:
+    """Ring columns of triangle corners (…, 3) with column 0 of the closing quad moved to ``segments``."""
+    closing = np.any(columns == segments - 1, axis=-1, keepdims=True)
+    return np.where(closing & (columns == 0), segments, columns)
+
+
+def _capsule_template(ring_count: int, segments: int, cap_rings: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Triangles of one capsule in local vertex indices, the part of each, and the corners' place on the profile.
 
     Vertices: ring k vertex j is ``k * segments + j``; then the start pole and
-    the end pole. Parts: 0 start cap, 1 body, 2 end cap.
+    the end pole. Parts: 0 start cap, 1 body, 2 end cap. The last two arrays
+    (triangles, 3) give each corner's profile index (0 start pole, k + 1 ring
+    k, ring_count + 1 end pole) and its column, unwrapped as
+    :func:`_unwrapped` (a pole's column is ``segments / 2``, mid-chart).
     """
     ring_index = np.arange(ring_count * segments).reshape(ring_count, segments)
     start_pole = ring_count * segments
@@ -659,7 +732,14 @@ def _capsule_template(ring_count: int, segments: int, cap_rings: int) -> tuple[n
     end_fan = np.stack((ring_index[-1], following[-1], np.full(segments, end_pole)), axis=-1)
     template = np.concatenate((start_fan, bands.reshape(-1, 3), end_fan))
     part = np.concatenate((np.zeros(segments, dtype=np.int64), np.repeat(band_part, 2 * segments), np.full(segments, 2)))
-    return template, part
+    is_pole = template >= start_pole
+    profile = np.where(template == start_pole, 0, np.where(template == end_pole, ring_count + 1, template // segments + 1))
+    ring_columns = np.where(is_pole, segments - 1, template % segments)
+    # Poles must not count as column segments - 1 when finding the closing
+    # quad, so give them a neutral column first.
+    ring_columns = np.where(is_pole, -1, ring_columns)
+    columns = np.where(is_pole, 0.5 * segments, _unwrapped(ring_columns, segments)).astype(np.float64)
+    return template, part, profile, columns
 
 
 def _triangle_areas(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
@@ -667,12 +747,12 @@ def _triangle_areas(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
     return 0.5 * np.linalg.norm(np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]), axis=1)
 
 
-def _drop_degenerate(points: np.ndarray, triangles: np.ndarray, size: float) -> np.ndarray:
-    """Triangles without those of (near) zero area, e.g. a strip folded flat by a 180° turn."""
+def _non_degenerate(points: np.ndarray, triangles: np.ndarray, size: float) -> np.ndarray:
+    """(T,) mask of the triangles to keep: all but those of (near) zero area, e.g. a strip folded flat by a 180° turn."""
     keep = _triangle_areas(points, triangles) > _MIN_AREA * size * size
     if not np.all(keep):
         _LOG.debug("dropped %d degenerate mannequin triangles", int((~keep).sum()))
-    return triangles[keep]
+    return keep
 
 
 def _compact(

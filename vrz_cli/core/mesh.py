@@ -24,6 +24,8 @@ from pathlib import Path
 
 import numpy as np
 
+from vrz_cli.core.uv import atlas_uvs
+
 logger = logging.getLogger(__name__)
 
 __all__ = ["BlendShapes", "MaterialData", "SkinnedMesh", "TextureData", "decimated", "with_generated_uvs"]
@@ -195,8 +197,6 @@ _HAUSDORFF_SAMPLES = 10_000
 
 def with_generated_uvs(mesh: SkinnedMesh) -> SkinnedMesh:
     """Give a mesh without UVs an xatlas atlas; seams split vertices, so every per-vertex array is remapped."""
-    from vrz_cli.core.mannequin import atlas_uvs
-
     mapping, new_triangles, uvs = atlas_uvs(mesh.points, mesh.triangles)
     logger.info("mesh %s: generated UVs (%d → %d vertices)", mesh.name, len(mesh.points), len(mapping))
     return replace(mesh.take_vertices(mapping, new_triangles), uvs=uvs)

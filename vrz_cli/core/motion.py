@@ -19,6 +19,9 @@ from vrz_cli.core import quat
 from vrz_cli.errors import BadDataError
 
 __all__ = [
+    "frame_brackets",
+    "interpolate_frames",
+    "sample_frames",
     "resample",
     "calibration_frames",
     "skeleton_mismatch",
@@ -32,24 +35,61 @@ SAME_SKELETON_TOLERANCE = 1e-3
 """Bone offsets of one skeleton may differ by this fraction of its size (float32 round trips, unit rounding)."""
 
 
+def frame_brackets(times, frames_per_second, frame_count):
+    """``(lower, upper, fraction)`` of the frames around ``times`` seconds.
+
+    A sample is frame ``lower`` blended with frame ``upper`` by ``fraction``
+    (0 → lower, 1 → upper). Times before 0 or after the last frame hold the
+    end poses. The last frame is reached as ``fraction`` 1 of the pair before
+    it, so ``upper = lower + 1`` whenever there are two frames or more.
+    ``frames_per_second`` and ``frame_count`` (≥ 1) broadcast against
+    ``times``, so samples of several clips can be bracketed at once.
+    """
+    frame_count = np.asarray(frame_count, dtype=np.int64)
+    position = np.clip(np.asarray(times, dtype=np.float64) * frames_per_second, 0.0, frame_count - 1.0)
+    lower = np.clip(np.floor(position).astype(np.int64), 0, np.maximum(frame_count - 2, 0))
+    upper = np.minimum(lower + 1, frame_count - 1)
+    return lower, upper, position - lower
+
+
+def interpolate_frames(translations: np.ndarray, rotations: np.ndarray, lower, upper, fraction, joints=slice(None)):
+    """Joint-local ``(translations (T, K, 3), rotations (T, K, 4))`` between rows ``lower`` and ``upper``.
+
+    ``translations`` (F, J, 3) and ``rotations`` (F, J, 4) are frame-major;
+    ``lower``, ``upper`` and ``fraction`` (T,) come from :func:`frame_brackets`
+    (offset into a table of several clips if need be). Translations are
+    interpolated linearly, rotations by slerp (shortest arc). ``joints``
+    selects K of the J joints (default all).
+    """
+    weight = np.asarray(fraction, dtype=np.float64)[:, None]
+    sampled_translations = translations[lower][:, joints] * (1.0 - weight[..., None]) + translations[upper][:, joints] * weight[..., None]
+    sampled_rotations = quat.slerp(rotations[lower][:, joints], rotations[upper][:, joints], weight)
+    return sampled_translations, sampled_rotations
+
+
+def sample_frames(translations: np.ndarray, rotations: np.ndarray, frames_per_second: float, times, joints=slice(None)):
+    """Joint-local ``(translations (T, K, 3), rotations (T, K, 4))`` of (F, J, ·) arrays at ``times`` seconds.
+
+    Frame ``f`` is at ``f / frames_per_second`` seconds; times outside the
+    clip hold its end poses; interpolation as :func:`interpolate_frames`.
+    """
+    lower, upper, fraction = frame_brackets(np.asarray(times, dtype=np.float64).reshape(-1), frames_per_second, translations.shape[0])
+    return interpolate_frames(translations, rotations, lower, upper, fraction, joints)
+
+
 def resample(translations: np.ndarray, rotations: np.ndarray, source_rate: float, target_rate: float):
     """Resample (F, J, ·) joint arrays from ``source_rate`` to ``target_rate`` frames per second.
 
     Frames at ``k / target_rate`` seconds from 0 up to the source's last
-    frame time (within half a target frame); translations are interpolated
-    linearly, rotations by slerp and made continuous (one hemisphere from
-    frame to frame). Equal rates return the arrays unchanged.
+    frame time (within half a target frame), sampled by :func:`sample_frames`;
+    the rotations are then made continuous (one hemisphere from frame to
+    frame), as stored clips need. Equal rates return the arrays unchanged.
     """
     if abs(source_rate - target_rate) < 1e-9:
         return translations, rotations
     duration = (translations.shape[0] - 1) / source_rate
     times = np.arange(0.0, duration + 0.5 / target_rate, 1.0 / target_rate)
-    position = np.clip(times * source_rate, 0, translations.shape[0] - 1)
-    lower = np.floor(position).astype(np.int64)
-    upper = np.minimum(lower + 1, translations.shape[0] - 1)
-    fraction = (position - lower)[:, None, None]
-    new_translations = translations[lower] + fraction * (translations[upper] - translations[lower])
-    new_rotations = quat.slerp(rotations[lower], rotations[upper], np.broadcast_to(fraction[..., 0], rotations[lower].shape[:-1]))
+    new_translations, new_rotations = sample_frames(translations, rotations, source_rate, times)
     return new_translations, quat.make_continuous(new_rotations)
 
 

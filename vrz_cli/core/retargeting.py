@@ -6,22 +6,24 @@ x y z w), skel space Y up. Nothing here knows about USD.
 
 The method:
 
-1. **Rest-pose alignment.** For every mapped target joint an alignment
-   rotation ``C`` turns the source's rest bone directions (to the mapped
-   children) onto the target's: with two or more non-collinear child bones,
-   the best-fit rotation of all of them (Kabsch); with one, the swing about
-   ``n_s × n_t`` followed by a twist about ``n_t``. The twist is the projection
-   of ``log(q_t · (swing · q_s)⁻¹)`` onto ``n_t`` when the source's rest
-   rotations define frames (characters); BVH rests are all identity and define
-   no twist, so the heuristic there keeps the child's plane (the plane of this
-   bone and the next mapped bone maps onto the target's), or no twist when
-   both bones are collinear.
+1. **Rest-pose alignment** (:func:`matched_rest_pose`). The target is posed
+   like the source's rest pose, parents first, in world space only (no
+   joint's own axes: Rocketbox bones run along X, VRM's along Y). A joint
+   inherits its parent's change; a mapped limb joint then swings by the
+   shortest arc so its bone points along the source's (Kabsch over several
+   child bones), which adds no twist about the bone; torso and head keep
+   their rest world orientation, turned by the heading difference of the two
+   rests; clavicles, feet and toes inherit (:func:`rest_policy`). The
+   alignment ``C`` of a joint is ``W_t0 · P_t⁻¹``, ``P_t`` its world rotation
+   in that pose.
 2. **Transfer.** A mapped target joint takes the source's world rotation
    change from its aligned rest: ``W_t = W_s · W_s0⁻¹ · C⁻¹ · W_t0``. Joints
    without a partner keep their rest rotation; chains of different length map
    by their mapped ends, the local rotations absorb the difference.
-3. **Root.** The root translation is scaled by the leg-length ratio (thigh +
-   shank, target / source), measured from the ground plane.
+3. **Root.** The point between the hip joints follows the source's, scaled by
+   the leg-length ratio (thigh + shank, target / source) from the ground
+   plane; the root keeps its posed offset to it, and the clip moves up or down
+   so its lowest foot reaches the floor (:func:`_root_positions`).
 4. **Footskate cleanup.** Foot contacts are detected from ankle height and
    speed, thresholds scaled by leg length; during a contact the ankle is
    pinned at its mean position (blended in and out over a few frames) with the
@@ -109,73 +111,127 @@ def _kabsch(source_directions: np.ndarray, target_directions: np.ndarray) -> np.
     return quat.from_matrix(u @ correction @ vt)
 
 
-def _twist_about(axis: np.ndarray, angle: float) -> np.ndarray:
-    return quat.from_axis_angle(axis / np.linalg.norm(axis), angle)
+FOOT_SUFFIXES = ("talocrural", "talocalcaneonavicular", "cuneonavicular", "transversetarsal", "tarsometatarsal",
+                 "metatarsophalangeal", "tarsal_interphalangeal", "tarsal_proximal_interphalangeal",
+                 "tarsal_distal_interphalangeal", "subtalar", "calcaneocuboid")
+"""H-Anim foot joints (name suffixes)."""
 
 
-def _plane_twist(axis: np.ndarray, swung_normal: np.ndarray, target_normal: np.ndarray) -> float:
-    """Angle about ``axis`` that turns ``swung_normal`` onto ``target_normal`` (both projected)."""
-    axis = axis / np.linalg.norm(axis)
-    a = swung_normal - axis * np.dot(swung_normal, axis)
-    b = target_normal - axis * np.dot(target_normal, axis)
-    if np.linalg.norm(a) < 1e-9 or np.linalg.norm(b) < 1e-9:
-        return 0.0
-    return float(np.arctan2(np.dot(axis, np.cross(a, b)), np.dot(a, b)))
+def rest_policy(hanim: str) -> str:
+    """How a mapped target joint meets the source's rest pose in :func:`matched_rest_pose`.
+
+    ``"keep"``: its rest world orientation (torso and head: ``humanoid_root``,
+    ``sacroiliac``, the vertebrae, ``skullbase``); ``"inherit"``: its rest
+    local rotation under the parent's change (clavicles, feet and toes);
+    ``"aim"``: inherit, then swing so the bone points along the source's
+    (the limbs, and any joint without an H-Anim name).
+    """
+    if hanim in ("humanoid_root", "sacroiliac", "skullbase") or (hanim[:2] in ("vl", "vt", "vc") and hanim[2:].isdigit()):
+        return "keep"
+    side, _, rest = hanim.partition("_")
+    if side in ("l", "r") and (rest in FOOT_SUFFIXES or rest in ("sternoclavicular", "acromioclavicular")):
+        return "inherit"
+    return "aim"
 
 
-def alignment_rotations(source: Skeleton, target: Skeleton, pairs: dict[int, int]) -> dict[int, np.ndarray]:
-    """Alignment rotation ``C`` (x y z w, world) of every mapped target joint; see the module docstring."""
-    source_world_rotations, source_positions = forward_kinematics(source.parents, source.rest_rotations[None], source.rest_translations[None])
-    target_world_rotations, target_positions = forward_kinematics(target.parents, target.rest_rotations[None], target.rest_translations[None])
-    source_world_rotations, source_positions = source_world_rotations[0], source_positions[0]
-    target_world_rotations, target_positions = target_world_rotations[0], target_positions[0]
-    source_defines_twist = not np.allclose(np.abs(source.rest_rotations[:, 3]), 1.0, atol=1e-9)
+def _yaw(rotation: np.ndarray) -> np.ndarray:
+    """The rotation about +Y that turns +Z (projected on the floor) as ``rotation`` does."""
+    forward = np.array([0.0, 0.0, 1.0])
+    return _yaw_between(forward, quat.rotate(rotation, forward))
+
+
+def _yaw_between(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """The rotation about +Y turning ``u`` onto ``v``, both projected on the floor (identity if either is vertical)."""
+    if np.hypot(u[0], u[2]) < 1e-9 or np.hypot(v[0], v[2]) < 1e-9:
+        return quat.IDENTITY.copy()
+    angle = np.arctan2(v[0], v[2]) - np.arctan2(u[0], u[2])
+    return quat.from_axis_angle(np.array([0.0, 1.0, 0.0]), float(angle))
+
+
+def matched_rest_pose(source: Skeleton, target: Skeleton, pairs: dict[int, int], target_hanim=None) -> np.ndarray:
+    """World rotations (Jt, 4) of the target posed like the source's rest pose: step 1 of the module docstring.
+
+    Joints are visited parents first. A joint inherits its parent's change
+    (its rest local rotation under the parent's matched rotation), then a
+    mapped limb joint swings, by the shortest arc, so that its bone points
+    along the source's (Kabsch over several child bones), which adds no twist
+    about the bone. Torso, head and feet (H-Anim names, see
+    :func:`_keeps_rest_orientation`) keep their rest world orientation, turned
+    only by the heading difference of the roots: both rests stand upright on
+    flat feet, while joint positions along the spine and the offset of the hip
+    joints below the pelvis differ from rig to rig and say nothing about the
+    pose. A mapped root without H-Anim names takes the heading of the
+    best-fit rotation of its child bones.
+    """
+    target_hanim = tuple(target_hanim) if target_hanim is not None else ("",) * target.joint_count
+    source_world, source_positions = forward_kinematics(source.parents, source.rest_rotations[None], source.rest_translations[None])
+    target_world, target_positions = forward_kinematics(target.parents, target.rest_rotations[None], target.rest_translations[None])
+    source_world, source_positions = source_world[0], source_positions[0]
+    target_world, target_positions = target_world[0], target_positions[0]
     mapped = set(pairs)
     children: dict[int, list[int]] = {joint: [] for joint in mapped}
     for joint in mapped:
         ancestor = _nearest_mapped_ancestor(target.parents, joint, mapped)
         if ancestor >= 0 and _is_ancestor(source.parents, pairs[ancestor], pairs[joint]):
             children[ancestor].append(joint)
-    alignments: dict[int, np.ndarray] = {}
-    for joint in sorted(mapped, key=lambda j: (len(_chain(target.parents, j)), j)):
-        partner = pairs[joint]
+
+    def bones(joint: int) -> tuple[list[np.ndarray], list[np.ndarray]]:
+        """Unit source bones and unit target bones (in the target joint's rest frame) to the mapped children."""
         source_bones, target_bones = [], []
-        for child in children[joint]:
-            source_bone = source_positions[pairs[child]] - source_positions[partner]
+        for child in children.get(joint, []):
+            source_bone = source_positions[pairs[child]] - source_positions[pairs[joint]]
             target_bone = target_positions[child] - target_positions[joint]
             if np.linalg.norm(source_bone) > 1e-9 and np.linalg.norm(target_bone) > 1e-9:
                 source_bones.append(source_bone / np.linalg.norm(source_bone))
-                target_bones.append(target_bone / np.linalg.norm(target_bone))
+                local = quat.rotate(quat.conjugate(target_world[joint]), target_bone)
+                target_bones.append(local / np.linalg.norm(local))
+        return source_bones, target_bones
+
+    heading = quat.IDENTITY.copy()
+    lookup = {name: index for index, name in enumerate(target_hanim) if name}
+    hips = (lookup.get("l_hip"), lookup.get("r_hip"))
+    roots = [joint for joint in mapped if _nearest_mapped_ancestor(target.parents, joint, mapped) < 0]
+    if all(hip is not None and hip in pairs for hip in hips):
+        target_lateral = target_positions[hips[0]] - target_positions[hips[1]]
+        source_lateral = source_positions[pairs[hips[0]]] - source_positions[pairs[hips[1]]]
+        heading = _yaw_between(target_lateral, source_lateral)
+    elif roots:
+        source_bones, target_bones = bones(roots[0])
         if len(source_bones) >= 2 and np.linalg.matrix_rank(np.array(source_bones), tol=1e-6) >= 2:
-            alignments[joint] = _kabsch(np.array(source_bones), np.array(target_bones))
+            world_bones = quat.rotate(target_world[roots[0]][None], np.array(target_bones))
+            heading = _yaw(_kabsch(world_bones, np.array(source_bones)))
+
+    matched = np.empty_like(target_world)
+    for joint in range(target.joint_count):
+        parent = target.parents[joint]
+        inherited = quat.multiply(matched[parent], target.rest_rotations[joint]) if parent >= 0 else \
+            quat.multiply(heading, target.rest_rotations[joint])
+        if joint not in mapped:
+            matched[joint] = inherited
             continue
-        if not source_bones:
-            ancestor = _nearest_mapped_ancestor(target.parents, joint, mapped)
-            alignments[joint] = alignments.get(ancestor, quat.IDENTITY.copy())
+        policy = rest_policy(target_hanim[joint])
+        if policy == "keep" or (parent < 0 and not any(target_hanim)):
+            matched[joint] = quat.multiply(heading, target_world[joint])
             continue
-        n_s, n_t = source_bones[0], target_bones[0]
-        swing = quat.between_vectors(n_s, n_t)
-        twist = 0.0
-        if source_defines_twist:
-            residual = quat.multiply(target_world_rotations[joint], quat.conjugate(quat.multiply(swing, source_world_rotations[partner])))
-            twist = 2.0 * float(np.dot(quat.log(residual), n_t))
+        source_bones, target_bones = bones(joint)
+        if not source_bones or policy == "inherit":
+            matched[joint] = inherited
+            continue
+        current = quat.rotate(inherited[None], np.array(target_bones))
+        if len(source_bones) >= 2 and np.linalg.matrix_rank(np.array(source_bones), tol=1e-6) >= 2:
+            turn = _kabsch(current, np.array(source_bones))
         else:
-            child = children[joint][0]
-            grandchildren = children.get(child, [])
-            if grandchildren:
-                next_source = source_positions[pairs[grandchildren[0]]] - source_positions[pairs[child]]
-                next_target = target_positions[grandchildren[0]] - target_positions[child]
-                twist = _plane_twist(n_t, quat.rotate(swing, np.cross(n_s, next_source)), np.cross(n_t, next_target))
-        alignments[joint] = quat.multiply(_twist_about(n_t, twist), swing)
-    return alignments
+            turn = quat.between_vectors(current[0], source_bones[0])
+        matched[joint] = quat.normalize(quat.multiply(turn, inherited))
+    return matched
 
 
-def _chain(parents: np.ndarray, joint: int) -> list[int]:
-    chain = []
-    while joint >= 0:
-        chain.append(joint)
-        joint = parents[joint]
-    return chain
+def alignment_rotations(source: Skeleton, target: Skeleton, pairs: dict[int, int], target_hanim=None) -> dict[int, np.ndarray]:
+    """Alignment rotation ``C`` (x y z w, world) of every mapped target joint: ``C⁻¹ · W_t0`` is the
+    joint's world rotation in :func:`matched_rest_pose`."""
+    target_world, _ = forward_kinematics(target.parents, target.rest_rotations[None], target.rest_translations[None])
+    matched = matched_rest_pose(source, target, pairs, target_hanim)
+    return {joint: quat.multiply(target_world[0, joint], quat.conjugate(matched[joint])) for joint in pairs}
 
 
 def leg_length(skeleton: Skeleton, hanim_names) -> float:
@@ -226,10 +282,15 @@ def contact_slip(ankle_positions: np.ndarray, contacts: np.ndarray, frames_per_s
 
 def transfer(source: Skeleton, source_translations: np.ndarray, source_rotations: np.ndarray, target: Skeleton,
              correspondence: Correspondence, *, source_root: int, target_root: int, leg_ratio: float,
-             source_ground: float, target_ground: float, source_pose=None) -> tuple[np.ndarray, np.ndarray]:
+             source_ground: float, target_ground: float, source_pose=None, target_hanim=None,
+             legs=None, ground_frames: slice | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Steps 1–3 of the module docstring: target local translations and rotations (F, Jt, ·).
 
     ``source_pose`` is the source's ``forward_kinematics`` result when the caller has it already.
+    ``target_hanim`` are the target's H-Anim joint names (they choose how rest poses align, see
+    :func:`matched_rest_pose`); ``legs`` the (left, right) (hip, knee, ankle) joint chains of the source
+    and of the target, which place the root (step 3), with the ground measured over the source
+    frames ``ground_frames`` (all when None).
     """
     pairs = correspondence.pairs
     frame_count = source_rotations.shape[0]
@@ -238,7 +299,7 @@ def transfer(source: Skeleton, source_translations: np.ndarray, source_rotations
     source_world, source_positions = source_pose
     source_rest_world, _ = forward_kinematics(source.parents, source.rest_rotations[None], source.rest_translations[None])
     target_rest_world, target_rest_positions = forward_kinematics(target.parents, target.rest_rotations[None], target.rest_translations[None])
-    alignments = alignment_rotations(source, target, pairs)
+    alignments = alignment_rotations(source, target, pairs, target_hanim)
     mapped_target = np.array(sorted(pairs), dtype=np.int64)
     mapped_source = np.array([pairs[joint] for joint in mapped_target], dtype=np.int64)
     offsets = quat.multiply(
@@ -271,20 +332,69 @@ def transfer(source: Skeleton, source_translations: np.ndarray, source_rotations
         target_local[:, level] = local
         target_world[:, level] = np.where(mapped_here[None, :, None], target_world[:, level], quat.multiply(parent_world, rest_local))
     translations = np.broadcast_to(target.rest_translations, (frame_count, target.joint_count, 3)).copy()
-    root_world = source_positions[:, source_root]
-    scaled = np.empty_like(root_world)
-    scaled[:, [0, 2]] = leg_ratio * root_world[:, [0, 2]]
-    scaled[:, 1] = target_ground + leg_ratio * (root_world[:, 1] - source_ground)
-    root_parent = target.parents[target_root]
-    if root_parent < 0:
-        translations[:, target_root] = scaled
-    else:
-        # The mapped root sits below unmapped joints (an armature): express its
-        # world position in the parent's frame, which keeps its rest pose.
-        _, parent_positions = partial_forward_kinematics(target.parents, target_local, translations, [root_parent])
-        translations[:, target_root] = quat.rotate(quat.conjugate(target_world[:, root_parent]), scaled - parent_positions[:, root_parent])
+    translations[:, target_root] = _root_positions(source, source_positions, target, target_local, translations, target_world,
+                                                   source_root=source_root, target_root=target_root, leg_ratio=leg_ratio,
+                                                   source_ground=source_ground, target_ground=target_ground, legs=legs,
+                                                   ground_frames=ground_frames, toes=_toe_joints(target, target_hanim))
     target_local[:, on_mapped_path] = quat.make_continuous(target_local[:, on_mapped_path])
     return translations, target_local
+
+
+def _toe_joints(target: Skeleton, target_hanim) -> tuple[int, ...]:
+    """The target's ``l_``/``r_metatarsophalangeal`` joints (balls of the feet), where named."""
+    names = tuple(target_hanim) if target_hanim is not None else ()
+    return tuple(names.index(name) for name in ("l_metatarsophalangeal", "r_metatarsophalangeal") if name in names)
+
+
+def _root_positions(source, source_positions, target, target_local, translations, target_world, *, source_root, target_root,
+                    leg_ratio, source_ground, target_ground, legs, ground_frames, toes=()) -> np.ndarray:
+    """(F, 3) local translation of the target root: step 3 of the module docstring.
+
+    With ``legs``, the point midway between the hip joints follows the
+    source's, scaled by the leg ratio from the ground, and the root goes where
+    its posed offset to that point puts it: rigs place the pelvis joint at
+    different heights above the hip joints (H-Anim's ``humanoid_root`` sits
+    4.5 cm above them, CMU's ``Hips`` 10 cm), and scaling the root itself
+    lifts or sinks the legs by the difference. Then the whole clip moves up or
+    down so that over the ground frames the target's lowest foot (ankle or,
+    heel up, the ball of the foot: ``toes``, relative to their rest heights)
+    just reaches the floor, when the source's lowest ankle stands at
+    ``source_ground``: thigh, shank and foot proportions differ too, so a bent
+    leg's height does not scale with the leg length. Without legs the root
+    follows the source's root.
+    """
+    frames = ground_frames if ground_frames is not None else slice(None)
+    if legs is not None:
+        source_legs, target_legs = legs
+        follow = 0.5 * (source_positions[:, source_legs[0][0]] + source_positions[:, source_legs[1][0]])
+        # Ankles and balls of the feet (toe joints): a foot stands on the floor when the lower of the two
+        # is at its rest height, heel down or heel up.
+        feet = [chain[2] for chain in target_legs] + list(toes)
+        joints = [target_root, *feet, *(chain[0] for chain in target_legs)]
+        # The offsets from the root to the hips and feet do not depend on the root's translation.
+        _, posed = partial_forward_kinematics(target.parents, target_local, translations, joints)
+        hip_middle = 0.5 * (posed[:, target_legs[0][0]] + posed[:, target_legs[1][0]])
+        lead = posed[:, target_root] - hip_middle
+        rest_heights = target.rest_world_positions()[feet, 1] - target_ground
+        clearance = np.min(posed[:, feet, 1] - hip_middle[:, None, 1] - rest_heights[None], axis=1)
+    else:
+        follow = source_positions[:, source_root]
+        lead = 0.0
+    scaled = np.empty_like(follow)
+    scaled[:, [0, 2]] = leg_ratio * follow[:, [0, 2]]
+    scaled[:, 1] = target_ground + leg_ratio * (follow[:, 1] - source_ground)
+    if legs is not None:
+        source_lowest = np.min(source_positions[frames][:, [chain[2] for chain in source_legs], 1])
+        target_lowest = np.min((scaled[:, 1] + clearance)[frames])
+        scaled[:, 1] += target_ground + leg_ratio * (source_lowest - source_ground) - target_lowest
+    scaled = scaled + lead
+    root_parent = target.parents[target_root]
+    if root_parent < 0:
+        return scaled
+    # The mapped root sits below unmapped joints (an armature): express its
+    # world position in the parent's frame, which keeps its rest pose.
+    _, parent_positions = partial_forward_kinematics(target.parents, target_local, translations, [root_parent])
+    return quat.rotate(quat.conjugate(target_world[:, root_parent]), scaled - parent_positions[:, root_parent])
 
 
 def cleanup_footskate(target: Skeleton, translations: np.ndarray, rotations: np.ndarray, feet: dict[str, tuple[int, int, int]],

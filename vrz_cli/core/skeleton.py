@@ -187,3 +187,15 @@ def trs_matrices(translations: np.ndarray, rotations: np.ndarray, scales: np.nda
     matrices[..., :3, 3] = translations
     matrices[..., 3, 3] = 1.0
     return matrices
+
+
+def decompose_matrices(matrices: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Split (…, 4, 4) column-vector TRS matrices into translations, rotations (x y z w) and scales."""
+    translations = matrices[..., :3, 3]
+    basis = matrices[..., :3, :3]
+    scales = np.linalg.norm(basis, axis=-2)
+    determinant = np.linalg.det(basis)
+    # A mirrored basis is folded into a negative X scale so the rotation stays proper.
+    scales[..., 0] = np.where(determinant < 0, -scales[..., 0], scales[..., 0])
+    rotation_matrices = basis / np.where(scales == 0, 1.0, scales)[..., None, :]
+    return translations, quat.from_matrix(rotation_matrices), scales

@@ -70,11 +70,14 @@ def rest_extent(parents, offsets, end_sites: Iterable[tuple[int, np.ndarray]] = 
     """
     parents = np.asarray(parents)
     offsets = np.asarray(offsets, dtype=np.float64)
-    _, positions = forward_kinematics(parents, quat.identity((1, len(parents))), offsets[None])
-    points = positions[0]
-    tips = [points[parent] + np.asarray(offset, dtype=np.float64) for parent, offset in end_sites]
-    if tips:
-        points = np.concatenate((points, np.array(tips)))
-    if len(points) < 2:
-        return 0.0
-    return float(np.max(points.max(axis=0) - points.min(axis=0)))
+    # Hostile offsets (1e308) overflow to inf: the extent is then inf, which
+    # callers treat as "no usable size"; the warning itself would only be noise.
+    with np.errstate(over="ignore", invalid="ignore"):
+        _, positions = forward_kinematics(parents, quat.identity((1, len(parents))), offsets[None])
+        points = positions[0]
+        tips = [points[parent] + np.asarray(offset, dtype=np.float64) for parent, offset in end_sites]
+        if tips:
+            points = np.concatenate((points, np.array(tips)))
+        if len(points) < 2:
+            return 0.0
+        return float(np.max(points.max(axis=0) - points.min(axis=0)))

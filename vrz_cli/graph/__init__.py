@@ -17,6 +17,8 @@ Conventions: Y up, metres, seconds, radians, quaternions x, y, z, w (w last).
 The names below are the public API; ``from vrz_cli import graph`` gives them all.
 """
 
+from types import ModuleType as _ModuleType
+
 from vrz_cli.graph.blend import TransitionMotion, blend_transition, transition_motion
 from vrz_cli.graph.build import build_motion_graph
 from vrz_cli.graph.clip import (
@@ -59,47 +61,6 @@ from vrz_cli.graph.search import (
 )
 from vrz_cli.graph.strategies import DIRECTION_CLASSES, STRATEGIES, strongly_connected_components
 
-__all__ = [
-    "DEFAULT_BLEND_WINDOW",
-    "DEFAULT_THRESHOLD",
-    "SAMPLE_WEIGHTS",
-    "ROLE_WEIGHTS",
-    "STRATEGIES",
-    "DIRECTION_CLASSES",
-    "Clip",
-    "clip_from_bvh",
-    "moved_clip",
-    "sample_clip",
-    "smoothstep",
-    "heading_and_tilt",
-    "root_frames",
-    "compose_rigid",
-    "invert_rigid",
-    "joint_roles",
-    "default_joint_weights",
-    "PostureFeatures",
-    "posture_features",
-    "posture_distance",
-    "foot_contacts",
-    "leg_length",
-    "AnalysisGrid",
-    "transition_costs",
-    "transition_cost_matrix",
-    "strongly_connected_components",
-    "Edge",
-    "PruneReport",
-    "MotionGraph",
-    "build_motion_graph",
-    "TransitionMotion",
-    "blend_transition",
-    "transition_motion",
-    "NavigationQuery",
-    "PoseQuery",
-    "StyleQuery",
-    "Synthesis",
-    "synthesize",
-    "assemble_motion",
-    "NavigationErrorGrid",
-    "navigation_errors",
-    "navigation_error_grid",
-]
+# The public names are the ones imported above: listing them again would be a
+# second copy to keep in step with the imports.
+__all__ = sorted(name for name, value in globals().items() if not name.startswith("_") and not isinstance(value, _ModuleType))

@@ -295,19 +295,10 @@ def sample_clip(clip: Clip, times: np.ndarray, joints: np.ndarray | None = None)
     Translations are interpolated linearly, rotations by slerp between the
     neighbouring frames. Times before 0 or after :attr:`Clip.duration` hold
     the first or last pose: the clip is extended by its end poses. ``joints``
-    selects a subset (default all, K = J).
+    selects a subset (default all, K = J). :func:`vrz_cli.core.motion.sample_frames` does the work.
     """
-    times = np.asarray(times, dtype=np.float64).reshape(-1)
-    frame_count = clip.frame_count
-    position = np.clip(times * clip.frames_per_second, 0.0, frame_count - 1.0)
-    lower = np.minimum(np.floor(position).astype(np.int64), frame_count - 2)
-    fraction = position - lower
-    translations = clip.local_translations if joints is None else clip.local_translations[:, joints]
-    rotations = clip.local_rotations if joints is None else clip.local_rotations[:, joints]
-    weight = fraction[:, None, None]
-    sampled_translations = translations[lower] * (1.0 - weight) + translations[lower + 1] * weight
-    sampled_rotations = quat.slerp(rotations[lower], rotations[lower + 1], fraction[:, None])
-    return sampled_translations, sampled_rotations
+    return motion.sample_frames(clip.local_translations, clip.local_rotations, clip.frames_per_second, times,
+                                slice(None) if joints is None else joints)
 
 
 def heading_and_tilt(rotations: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -419,18 +410,12 @@ class JointFrames:
     def sample(self, clip_index: np.ndarray, times: np.ndarray, columns=slice(None)) -> tuple[np.ndarray, np.ndarray]:
         """Transforms of the table's joints (or ``columns`` of them) at ``times`` seconds of clips ``clip_index``.
 
-        Interpolated exactly as :func:`sample_clip` does, so both give the same numbers.
+        Interpolated by the same :mod:`vrz_cli.core.motion` functions as :func:`sample_clip`, so both give the same numbers.
         """
         clip_index = np.asarray(clip_index, dtype=np.int64)
-        counts = self.counts[clip_index]
-        position = np.clip(np.asarray(times, dtype=np.float64) * self.rates[clip_index], 0.0, counts - 1.0)
-        lower = np.minimum(np.floor(position).astype(np.int64), counts - 2)
-        fraction = position - lower
-        base = self.offsets[clip_index] + lower
-        weight = fraction[:, None, None]
-        translations = self.translations[base][:, columns] * (1.0 - weight) + self.translations[base + 1][:, columns] * weight
-        rotations = quat.slerp(self.rotations[base][:, columns], self.rotations[base + 1][:, columns], fraction[:, None])
-        return translations, rotations
+        lower, upper, fraction = motion.frame_brackets(times, self.rates[clip_index], self.counts[clip_index])
+        offsets = self.offsets[clip_index]
+        return motion.interpolate_frames(self.translations, self.rotations, offsets + lower, offsets + upper, fraction, columns)
 
     def world_positions(self, translations: np.ndarray, rotations: np.ndarray, joints: np.ndarray) -> np.ndarray:
         """World position (P, 3) of joint ``joints[p]`` for each chain pose p (forward kinematics on its own chain only)."""

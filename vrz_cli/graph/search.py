@@ -28,7 +28,7 @@ multi-pass unfolding then restarts from the state that came closest and
 repeats until the goal is met, nothing improves or ``max_passes`` is spent.
 An unreachable goal yields the best path found and its residual error.
 
-The module is longer than most (about 880 lines) because the A*, its root-path
+The module is longer than most (about 890 lines) because the A*, its root-path
 tables and the motion assembly share those tables; the evaluation over a
 grid of goals is :mod:`vrz_cli.graph.evaluate`.
 """
@@ -62,6 +62,7 @@ from vrz_cli.graph.graph import MotionGraph
 logger = logging.getLogger(__name__)
 
 __all__ = [
+    "STEP_SEARCH_OPTIONS",
     "NavigationQuery",
     "PoseQuery",
     "StyleQuery",
@@ -69,6 +70,14 @@ __all__ = [
     "synthesize",
     "assemble_motion",
 ]
+
+STEP_SEARCH_OPTIONS = {"nodes_per_cell": 4}
+"""Search settings of the ``synth`` and ``graph-eval`` steps on stored graphs.
+
+Four nodes per (cell, heading) bin instead of the default two: nodes of a
+dense graph lie a few centimetres apart, and with two the start bin fills
+before the search has left it.
+"""
 
 _HEADING_BIN = math.radians(15.0)
 _SAMPLE_SPACING = 0.1

@@ -12,13 +12,13 @@ import re
 import tomllib
 from pathlib import Path
 
-from vrz_cli.errors import BadDataError, UsageError
+from vrz_cli.errors import BadDataError
+from vrz_cli.io.inputs import read_toml
 from vrz_cli.hanim.names import canonical_joint_name, is_known_joint
 from vrz_cli.hanim.presets import PRESETS, MappingPreset
 
 
 _TABLE_HEADER = re.compile(r"^\s*\[\s*([^\[\]]+?)\s*\]\s*(?:#.*)?$")
-_TOML_ERROR_LINE = re.compile(r"at line (\d+)")
 _MAPPING_FILE_KEYS = ("base", "name", "description", "joints")
 
 
@@ -41,7 +41,7 @@ def _entry_lines(text: str) -> dict[tuple[str, ...], int]:
             continue
         try:
             parsed = tomllib.loads(line)
-        except tomllib.TOMLDecodeError:
+        except (tomllib.TOMLDecodeError, RecursionError):
             continue
         if table is None:
             for key, value in parsed.items():
@@ -74,26 +74,12 @@ def load_mapping_file(path: str | os.PathLike) -> MappingPreset:
     same source joint and any base entry with the same target. Raises
     UsageError if the file cannot be read, BadDataError (with the file and
     line) for invalid TOML, an unknown key, preset or H-Anim name, or two
-    entries with the same target.
+    entries with the same target. The file is read by
+    :func:`vrz_cli.io.inputs.read_toml`: a FIFO or device is refused, text
+    that is not UTF-8 and nesting too deep to parse are bad data at a line.
     """
     path = Path(path)
-    try:
-        raw = path.read_bytes()
-    except OSError as error:
-        raise UsageError(f"cannot read joint mapping file: {error.strerror or error}", where=path) from error
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError as error:
-        line = raw[: error.start].count(b"\n") + 1
-        raise BadDataError("joint mapping file is not UTF-8 text", where=path, line=line) from error
-    try:
-        document = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as error:
-        found = getattr(error, "lineno", None)
-        if found is None:
-            position = _TOML_ERROR_LINE.search(str(error))
-            found = int(position.group(1)) if position else None
-        raise BadDataError(f"invalid TOML in joint mapping file: {error}", where=path, line=found) from error
+    document, text = read_toml(path, what="joint mapping file")
     lines = _entry_lines(text)
 
     def fail(message: str, *key: str) -> BadDataError:

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from vrz_cli.errors import BadDataError, UsageError
-from vrz_cli.hanim import tables as hanim_data
+from vrz_cli.hanim import tables as hanim_tables
 
 HANIM_VERSION = "2.0"
 LEVELS_OF_ARTICULATION = (0, 1, 2, 3, 4)
@@ -71,7 +71,7 @@ class HAnimJoint:
 def _build_tables() -> dict[int, tuple[HAnimJoint, ...]]:
     first_level: dict[str, int] = {}
     for loa in LEVELS_OF_ARTICULATION:
-        for row in hanim_data.TABLES[loa]:
+        for row in hanim_tables.TABLES[loa]:
             first_level.setdefault(row[0], loa)
     tables = {}
     for loa in LEVELS_OF_ARTICULATION:
@@ -85,7 +85,7 @@ def _build_tables() -> dict[int, tuple[HAnimJoint, ...]]:
                 loa=first_level[name],
                 renamed_from=renamed_from,
             )
-            for name, parent, segment, aliases, sites, _table_loa, renamed_from in hanim_data.TABLES[loa]
+            for name, parent, segment, aliases, sites, _table_loa, renamed_from in hanim_tables.TABLES[loa]
         )
     return tables
 

@@ -11,26 +11,44 @@ channels in file order (gray, gray+alpha, RGB or RGBA). Alpha is kept
 *unassociated* (straight, not premultiplied) on read and on write, so a PNG
 round trip is pixel-exact. OpenImageIO (``import OpenImageIO as oiio``) is
 imported lazily. Every file is written atomically (:mod:`vrz_cli.io.atomic`).
+
+Limits. An image may hold at most ``max_pixels`` pixels (default
+:data:`MAX_IMAGE_PIXELS`, 8192 × 8192 = 67,108,864: a 16-bit RGBA image of
+that size is 512 MiB decoded). The size is read from the header (PNG IHDR,
+JPEG SOF, WebP VP8/VP8L/VP8X; other formats from OpenImageIO's header read)
+before any pixel is decoded, so a small file that would decode to
+20000 × 20000 is refused at once. Only regular files are read. The decoders'
+own diagnostics (libpng's stderr lines, OpenImageIO's error queue) are
+captured and folded into the one error message.
 """
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import os
+import struct
+import sys
 import tempfile
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
 
 from vrz_cli.io.atomic import atomic_output, write_bytes
+from vrz_cli.io.inputs import read_regular_file
 from vrz_cli.errors import BadDataError, UsageError
 
 logger = logging.getLogger(__name__)
 
 __all__ = [
     "COLOR_SPACES",
+    "MAX_IMAGE_FILE_BYTES",
+    "MAX_IMAGE_PIXELS",
     "MIME_EXTENSIONS",
+    "check_image_pixels",
     "convert_for_usd",
+    "image_dimensions",
     "read_image",
     "sniff_mime_type",
     "thumbnail",
@@ -55,6 +73,11 @@ _WRITE_EXTENSIONS = {".png": "png", ".jpg": "jpeg", ".jpeg": "jpeg"}
 # the sRGB chunk, "raw" writes no colour chunk (normal, roughness, data maps).
 COLOR_SPACES = {"srgb": "srgb_rec709_scene", "raw": "raw"}
 JPEG_QUALITY = 95
+
+MAX_IMAGE_PIXELS = 8192 * 8192
+"""Default pixel limit of one image (width × height): 8192 × 8192."""
+MAX_IMAGE_FILE_BYTES = 1 << 29
+"""Largest image file read (512 MiB), far above any real texture file."""
 
 
 def sniff_mime_type(image_bytes: bytes) -> str | None:
@@ -83,52 +106,210 @@ def sniff_mime_type(image_bytes: bytes) -> str | None:
     return None
 
 
+def _png_dimensions(data: bytes) -> tuple[int, int] | None:
+    # The IHDR chunk must come first: length, "IHDR", width, height (big-endian).
+    if len(data) < 24 or data[12:16] != b"IHDR":
+        return None
+    return struct.unpack(">II", data[16:24])
+
+
+# JPEG start-of-frame markers (baseline, progressive, lossless, arithmetic …); C4, C8 and CC are not frames.
+_JPEG_FRAMES = frozenset(range(0xC0, 0xD0)) - {0xC4, 0xC8, 0xCC}
+_JPEG_STANDALONE = frozenset({0x01, *range(0xD0, 0xD8)})
+
+
+def _jpeg_dimensions(data: bytes) -> tuple[int, int] | None:
+    position = 2
+    # Each segment is visited once, so the scan is linear in the file.
+    while position + 4 <= len(data):
+        if data[position] != 0xFF:
+            return None
+        marker = data[position + 1]
+        if marker == 0xFF:  # fill byte
+            position += 1
+            continue
+        if marker in _JPEG_STANDALONE:
+            position += 2
+            continue
+        if marker in (0xD9, 0xDA):  # end of image, start of scan: no frame header before it
+            return None
+        (length,) = struct.unpack(">H", data[position + 2:position + 4])
+        if length < 2:
+            return None
+        if marker in _JPEG_FRAMES:
+            if position + 9 > len(data):
+                return None
+            height, width = struct.unpack(">HH", data[position + 5:position + 9])
+            # Height 0 means "defined later" (a DNL marker): unknown here.
+            return (width, height) if height else None
+        position += 2 + length
+    return None
+
+
+def _webp_dimensions(data: bytes) -> tuple[int, int] | None:
+    kind = data[12:16]
+    if kind == b"VP8X" and len(data) >= 30:
+        return int.from_bytes(data[24:27], "little") + 1, int.from_bytes(data[27:30], "little") + 1
+    if kind == b"VP8L" and len(data) >= 25 and data[20] == 0x2F:
+        bits = int.from_bytes(data[21:25], "little")
+        return (bits & 0x3FFF) + 1, ((bits >> 14) & 0x3FFF) + 1
+    if kind == b"VP8 " and len(data) >= 30 and data[23:26] == b"\x9d\x01\x2a":
+        width, height = struct.unpack("<HH", data[26:30])
+        return width & 0x3FFF, height & 0x3FFF
+    return None
+
+
+def image_dimensions(image_bytes: bytes) -> tuple[int, int] | None:
+    """``(width, height)`` in pixels from a PNG, JPEG or WebP header, without decoding; None when unknown."""
+    data = bytes(image_bytes)
+    mime = sniff_mime_type(data)
+    if mime == "image/png":
+        return _png_dimensions(data)
+    if mime == "image/jpeg":
+        return _jpeg_dimensions(data)
+    if mime == "image/webp":
+        return _webp_dimensions(data)
+    return None
+
+
+def _check_max_pixels(max_pixels: int) -> int:
+    if isinstance(max_pixels, bool) or not isinstance(max_pixels, int) or max_pixels < 1:
+        raise UsageError(f"max_image_pixels must be a positive number of pixels, got {max_pixels!r}",
+                         parameters=("max_image_pixels",))
+    return max_pixels
+
+
+def check_image_pixels(width: int, height: int, max_pixels: int = MAX_IMAGE_PIXELS, *, what: str = "image",
+                       where: str | os.PathLike | None = None, depth: int = 1) -> None:
+    """Refuse an image of ``width`` × ``height`` (× ``depth``) pixels above ``max_pixels`` (:class:`BadDataError`)."""
+    pixels = int(width) * int(height) * max(int(depth), 1)
+    if pixels > _check_max_pixels(max_pixels):
+        size = f"{width} × {height}" + (f" × {depth}" if depth > 1 else "")
+        raise BadDataError(f"{what} is {size} = {pixels:,} pixels, more than the {max_pixels:,} accepted "
+                           f"(raise max_image_pixels to read it)", where=where, parameters=("max_image_pixels",))
+
+
+def _check_header(image_bytes: bytes, max_pixels: int, what: str, where: str | os.PathLike | None) -> None:
+    size = image_dimensions(image_bytes)
+    if size is not None:
+        check_image_pixels(*size, max_pixels, what=what, where=where)
+
+
+_oiio_module = None
+
+
 def _oiio():
-    import OpenImageIO as oiio
+    global _oiio_module
+    if _oiio_module is None:
+        import OpenImageIO as oiio
 
-    return oiio
+        # Errors are read with geterror() and reported as one line; without
+        # this OpenImageIO prints errors nobody retrieved when it shuts down.
+        oiio.attribute("oiio:print_uncaught_errors", 0)
+        _oiio_module = oiio
+    return _oiio_module
 
 
-def _read_file(path: Path, what: str, where: Path | None) -> tuple[np.ndarray, str]:
+@contextlib.contextmanager
+def _captured_stderr() -> Iterator[list[str]]:
+    """Collect what C libraries (libpng, libjpeg …) write to file descriptor 2 meanwhile.
+
+    The lines are appended to the yielded list when the block ends; they
+    belong in the one error message, not before it on the terminal.
+    """
+    lines: list[str] = []
+    try:
+        sys.stderr.flush()
+    except (AttributeError, ValueError, OSError):
+        pass
+    try:
+        saved = os.dup(2)
+    except OSError:  # no file descriptor 2 at all: nothing to capture
+        yield lines
+        return
+    with tempfile.TemporaryFile() as sink:
+        os.dup2(sink.fileno(), 2)
+        try:
+            yield lines
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+            sink.seek(0)
+            text = sink.read(1 << 16).decode("utf-8", "replace")
+            lines.extend(line.strip() for line in text.splitlines() if line.strip())
+
+
+def _one_line(*texts: str) -> str:
+    """Several diagnostic texts (multi-line, repeated) as one short line."""
+    parts: list[str] = []
+    for text in texts:
+        for line in str(text or "").splitlines():
+            line = line.strip()
+            for prefix in ("libpng error:", "libpng warning:"):
+                if line.lower().startswith(prefix):
+                    line = line[len(prefix):].strip()
+            if line and line not in parts:
+                parts.append(line)
+    # libpng and OpenImageIO repeat one cause in several wrappings; keep the fullest.
+    parts = [part for part in parts if not any(part != other and part in other for other in parts)]
+    joined = "; ".join(parts)
+    return joined if len(joined) <= 300 else joined[:300] + "…"
+
+
+def _read_file(path: Path, what: str, where: Path | None, max_pixels: int) -> tuple[np.ndarray, str]:
     oiio = _oiio()
     config = oiio.ImageSpec()
     config.attribute("oiio:UnassociatedAlpha", 1)
-    image_input = oiio.ImageInput.open(str(path), config)
+    with _captured_stderr() as noise:
+        image_input = oiio.ImageInput.open(str(path), config)
+        opened_error = oiio.geterror() if image_input is None else ""
     if image_input is None:
-        raise BadDataError(f"cannot decode image {what}: {oiio.geterror() or 'no reader for this format'}", where=where)
+        detail = _one_line(opened_error, *noise) or "no reader for this format"
+        raise BadDataError(f"cannot decode image {what}: {detail}", where=where)
     try:
         spec = image_input.spec()
+        # Only the header is read so far: a huge image costs nothing yet.
+        check_image_pixels(spec.width, spec.height, max_pixels, what=f"image {what}", where=where, depth=spec.depth)
         native = str(spec.format)
         # 8- and 16-bit integer images keep their exact values; anything else
         # (half, float, 32-bit) becomes float32.
         wanted = {"uint8": "uint8", "uint16": "uint16"}.get(native, "float")
-        pixels = image_input.read_image(0, 0, 0, spec.nchannels, wanted)
+        with _captured_stderr() as noise:
+            pixels = image_input.read_image(0, 0, 0, spec.nchannels, wanted)
+            read_error = image_input.geterror() if pixels is None else ""
         format_name = image_input.format_name()
         if pixels is None:
-            raise BadDataError(f"cannot decode image {what}: {image_input.geterror() or 'read failed'}", where=where)
+            raise BadDataError(f"cannot decode image {what}: {_one_line(read_error, *noise) or 'read failed'}", where=where)
+        if noise:
+            logger.debug("image %s: decoder said %s", what, _one_line(*noise))
     finally:
         image_input.close()
+        oiio.geterror()  # nothing may stay queued for OpenImageIO to print later
     pixels = np.asarray(pixels)
     if pixels.ndim == 2:
         pixels = pixels[:, :, None]
     return np.ascontiguousarray(pixels), format_name
 
 
-def read_image(image: bytes | str | os.PathLike, mime_type: str | None = None) -> tuple[np.ndarray, str]:
+def read_image(image: bytes | str | os.PathLike, mime_type: str | None = None, *,
+               max_pixels: int = MAX_IMAGE_PIXELS) -> tuple[np.ndarray, str]:
     """Decode an image file or in-memory image bytes.
 
     Returns ``(pixels, format_name)``: pixels ``(H, W, C)`` as uint8 or uint16
     (the file's own integer values) or float32 (half/float formats); the
     format name is OpenImageIO's (``"png"``, ``"jpeg"``, ``"webp"`` …). For
     bytes, ``mime_type`` (as in glTF ``image.mimeType``) picks the decoder; it
-    is sniffed from the magic bytes when not given. Undecodable data raises
-    :class:`BadDataError`.
+    is sniffed from the magic bytes when not given. An image of more than
+    ``max_pixels`` pixels is refused from its header, before decoding.
+    Undecodable data raises :class:`BadDataError`; a path that is not a
+    regular file is refused without being read.
     """
+    _check_max_pixels(max_pixels)
     if isinstance(image, (str, os.PathLike)):
         path = Path(image)
-        if not path.is_file():
-            raise UsageError(f"image file not found: {str(path)!r}", where=path)
-        return _read_file(path, repr(path.name), path)
+        header = read_regular_file(path, what=f"image file {path.name!r}", max_bytes=MAX_IMAGE_FILE_BYTES)
+        _check_header(header, max_pixels, f"image {path.name!r}", path)
+        return _read_file(path, repr(path.name), path, max_pixels)
     image_bytes = bytes(image)
     mime = mime_type or sniff_mime_type(image_bytes)
     if mime is None:
@@ -136,13 +317,15 @@ def read_image(image: bytes | str | os.PathLike, mime_type: str | None = None) -
     extension = MIME_EXTENSIONS.get(mime)
     if extension is None:
         raise BadDataError(f"unsupported image MIME type {mime!r}; known: {sorted(MIME_EXTENSIONS)!r}")
+    what = f"({mime}, {len(image_bytes)} bytes)"
+    _check_header(image_bytes, max_pixels, f"image {what}", None)
     # OpenImageIO's Python binding reads files, not memory, and picks the
     # reader by extension; a private temporary folder keeps that safe.
     with tempfile.TemporaryDirectory(prefix="vrz-image-") as folder:
         path = Path(folder) / f"image{extension}"
         path.write_bytes(image_bytes)
         # Errors name the data, not the temporary file that held it.
-        return _read_file(path, f"({mime}, {len(image_bytes)} bytes)", None)
+        return _read_file(path, what, None, max_pixels)
 
 
 def _validated_pixels(pixels: np.ndarray) -> np.ndarray:
@@ -176,7 +359,7 @@ def write_texture(pixels: np.ndarray, path: str | os.PathLike, *, color_space: s
         raise UsageError(f"color_space must be one of {sorted(COLOR_SPACES)!r}, got {color_space!r}")
     pixels = _validated_pixels(pixels)
     if pixels.dtype.kind == "f":
-        pixels = np.round(np.clip(pixels, 0.0, 1.0) * 255.0).astype(np.uint8)
+        pixels = np.round(_unit_range(pixels) * 255.0).astype(np.uint8)
     file_format = _WRITE_EXTENSIONS[extension]
     if file_format == "jpeg":
         if pixels.shape[2] in (2, 4):
@@ -201,6 +384,11 @@ def write_texture(pixels: np.ndarray, path: str | os.PathLike, *, color_space: s
         if not written:
             raise BadDataError(f"cannot write texture: {message}", where=path)
     return path
+
+
+def _unit_range(pixels: np.ndarray) -> np.ndarray:
+    """Float pixels clamped to [0, 1]; NaN becomes 0 (HDR files may hold it; a cast of NaN is undefined)."""
+    return np.clip(np.nan_to_num(pixels, nan=0.0, posinf=1.0, neginf=0.0), 0.0, 1.0)
 
 
 def _fit_size(width: int, height: int, max_size: int) -> tuple[int, int]:
@@ -268,6 +456,7 @@ def convert_for_usd(
     *,
     max_size: int | None = None,
     color_space: str = "srgb",
+    max_pixels: int = MAX_IMAGE_PIXELS,
 ) -> Path:
     """Store one texture as ``out_dir/name.png`` or ``out_dir/name.jpg`` for a USD stage.
 
@@ -276,8 +465,9 @@ def convert_for_usd(
     ratio kept) and written in their own format. Every other format
     (``image/webp``, KTX2 or DDS where OpenImageIO reads them …) is decoded and
     written as PNG, downscaled the same way. ``mime`` may be None (sniffed).
-    ``color_space`` (``"srgb"`` / ``"raw"``) tags converted PNGs. Returns the
-    path written.
+    ``color_space`` (``"srgb"`` / ``"raw"``) tags converted PNGs. An image of
+    more than ``max_pixels`` pixels is refused from its header, copied or
+    not. Returns the path written.
     """
     _check_name(name)
     if max_size is not None and (isinstance(max_size, bool) or not isinstance(max_size, int) or max_size < 1):
@@ -290,20 +480,22 @@ def convert_for_usd(
     if sniffed is not None and sniffed != mime:
         logger.warning("texture %r: declared %s but the bytes are %s; using %s", name, mime, sniffed, sniffed)
         mime = sniffed
+    _check_max_pixels(max_pixels)
+    _check_header(image_bytes, max_pixels, f"texture {name!r}", None)
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     if mime in _USD_NATIVE:
         target = out_dir / f"{name}{_USD_NATIVE[mime]}"
         if max_size is None:
             return write_bytes(target, image_bytes)
-        pixels, _ = read_image(image_bytes, mime)
+        pixels, _ = read_image(image_bytes, mime, max_pixels=max_pixels)
         height, width = pixels.shape[:2]
         if max(width, height) <= max_size:
             return write_bytes(target, image_bytes)
         new_width, new_height = _fit_size(width, height, max_size)
         logger.info("texture %r: %dx%d downscaled to %dx%d", name, width, height, new_width, new_height)
         return write_texture(_resize(pixels, new_width, new_height), target, color_space=color_space)
-    pixels, format_name = read_image(image_bytes, mime)
+    pixels, format_name = read_image(image_bytes, mime, max_pixels=max_pixels)
     height, width = pixels.shape[:2]
     if max_size is not None and max(width, height) > max_size:
         new_width, new_height = _fit_size(width, height, max_size)
@@ -311,11 +503,12 @@ def convert_for_usd(
         pixels = _resize(pixels, new_width, new_height)
     if pixels.dtype.kind == "f":
         # HDR sources: PNG has no float storage, 16 bits keep the most.
-        pixels = np.round(np.clip(pixels, 0.0, 1.0) * 65535.0).astype(np.uint16)
+        pixels = np.round(_unit_range(pixels) * 65535.0).astype(np.uint16)
     return write_texture(pixels, out_dir / f"{name}.png", color_space=color_space)
 
 
-def thumbnail(path: str | os.PathLike, out_path: str | os.PathLike, size: int = 128) -> Path:
+def thumbnail(path: str | os.PathLike, out_path: str | os.PathLike, size: int = 128, *,
+              max_pixels: int = MAX_IMAGE_PIXELS) -> Path:
     """A preview of the image at ``path`` whose longer side is ``size`` pixels (never enlarged).
 
     Written as PNG or JPEG by ``out_path``'s extension; alpha is dropped for
@@ -323,14 +516,14 @@ def thumbnail(path: str | os.PathLike, out_path: str | os.PathLike, size: int = 
     """
     if isinstance(size, bool) or not isinstance(size, int) or size < 1:
         raise UsageError(f"thumbnail size must be a positive number of pixels, got {size!r}")
-    pixels, _ = read_image(path)
+    pixels, _ = read_image(path, max_pixels=max_pixels)
     height, width = pixels.shape[:2]
     if max(width, height) > size:
         pixels = _resize(pixels, *_fit_size(width, height, size))
     if pixels.dtype == np.uint16:
         pixels = np.round(pixels.astype(np.float64) / 257.0).astype(np.uint8)
     elif pixels.dtype.kind == "f":
-        pixels = np.round(np.clip(pixels, 0.0, 1.0) * 255.0).astype(np.uint8)
+        pixels = np.round(_unit_range(pixels) * 255.0).astype(np.uint8)
     if Path(out_path).suffix.lower() in (".jpg", ".jpeg") and pixels.shape[2] in (2, 4):
         pixels = pixels[:, :, : pixels.shape[2] - 1]
     return write_texture(pixels, out_path)

@@ -109,12 +109,12 @@ def _ensure_pronunciations(decoder, words: list[str], where) -> None:
     if not missing:
         return
     # eSpeak (ctypes) is loaded only for words the aligner's dictionary lacks.
-    from vrz_cli.speech import espeak as tts_espeak
+    from vrz_cli.speech import espeak
 
     unknown = []
     for word in missing:
         try:
-            mnemonics = tts_espeak.text_to_phonemes(word)
+            mnemonics = espeak.text_to_phonemes(word)
         except ExternalToolError:
             mnemonics = []
         arpabet = [phone for phone in visemes.to_arpabet(mnemonics, "espeak") if phone not in ("SIL", "Q")]

@@ -35,6 +35,7 @@ from __future__ import annotations
 
 import ctypes
 import logging
+import math
 import threading
 from dataclasses import dataclass
 
@@ -287,6 +288,38 @@ def _libc():
     return _LIBC
 
 
+def percentile_linear(values: np.ndarray, percent: float) -> np.float64:
+    """``np.percentile(values, percent)`` (method ``"linear"``), bit for bit, of a non-empty 1-D float array.
+
+    ``percent`` is in [0, 100]. The same arithmetic as numpy's: the virtual
+    index ``(n - 1) · percent / 100``, the two neighbouring order statistics
+    (from ``np.partition``) and numpy's two-sided linear interpolation; NaN
+    if ``values`` holds one. Written out because ``np.percentile`` selects the
+    order statistics through ``np.unique``, whose first call imports
+    ``numpy.ma`` (about 25 ms of a one-sentence ``speech-sync``).
+    """
+    values = np.asarray(values, dtype=np.float64)
+    count = len(values)
+    quantile = float(np.true_divide(percent, 100))
+    virtual = (count - 1) * quantile
+    if virtual >= count - 1:
+        # numpy takes the last value twice and measures gamma from index -1.
+        below = above = count - 1
+        gamma = virtual + 1
+    else:
+        below = int(math.floor(virtual))
+        above = below + 1
+        gamma = virtual - below
+    if np.isnan(values).any():
+        return np.float64(np.nan)
+    ordered = np.partition(values, (below, above)) if above != below else np.partition(values, below)
+    low, high = float(ordered[below]), float(ordered[above])
+    difference = high - low
+    # numpy interpolates from the nearer end (``_lerp``): from the upper one when gamma >= 0.5.
+    result = high - difference * (1 - gamma) if gamma >= 0.5 else low + difference * gamma
+    return np.float64(result)
+
+
 def correct_stop_onsets(
     symbols: tuple[str, ...] | list[str],
     starts: np.ndarray,
@@ -321,7 +354,7 @@ def correct_stop_onsets(
     frames = np.asarray(samples[: frame_count * hop], dtype=np.float64).reshape(frame_count, hop)
     power = np.mean(frames * frames, axis=1)
     loud = power[power > 0.0]
-    reference = np.percentile(loud, 99.0) if len(loud) else 0.0
+    reference = percentile_linear(loud, 99.0) if len(loud) else 0.0
     silent = power <= reference * 10.0 ** (silence_db / 10.0)
     frame_index = np.arange(frame_count)
     # For a silent frame, the first frame of the silent run it belongs to.

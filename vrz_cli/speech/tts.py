@@ -34,6 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from vrz_cli.errors import BadDataError, UsageError
+from vrz_cli.io.inputs import open_regular_file
 from vrz_cli.speech.engines import available_engines, engine_function, register_engine
 
 __all__ = [
@@ -50,6 +51,9 @@ PHONE_SETS = ("espeak", "radio", "mrpa", "sampa", "arpabet")
 # this length so that per-call overhead stays small for short sentences, and a
 # single run-on "sentence" longer than this is split at word boundaries.
 DEFAULT_MAX_CHUNK_CHARACTERS = 600
+
+MAX_WAV_BYTES = 2 << 30
+"""Largest WAV file read (2 GiB): about 3 h of 48 kHz stereo 16-bit audio."""
 
 # A sentence ends at . ! ? ; : or an ellipsis (and CJK full stops), closing quotes or
 # brackets included, before white space; or at a blank line.
@@ -156,19 +160,16 @@ def read_wav(source: str | os.PathLike | bytes, where: str | os.PathLike | None 
 
     Multi-channel audio is averaged to mono; 8-, 24- and 32-bit PCM are
     converted to 16 bits. Anything unreadable raises :class:`BadDataError`
-    naming ``where`` (the path by default).
+    naming ``where`` (the path by default); so does a path that is not a
+    regular file (FIFO, device) or is larger than :data:`MAX_WAV_BYTES`.
     """
     if isinstance(source, (bytes, bytearray)):
         stream = io.BytesIO(source)
         location = where if where is not None else "<wav bytes>"
     else:
         location = where if where is not None else source
-        try:
-            stream = open(source, "rb")
-        except FileNotFoundError:
-            raise UsageError(f"audio file not found: {os.fspath(source)!r}", where=location) from None
-        except OSError as error:
-            raise BadDataError(f"cannot read audio file: {error.strerror}", where=location) from None
+        # A FIFO or device would block or stream forever: only a regular file is opened.
+        stream = open_regular_file(source, what="audio file", max_bytes=MAX_WAV_BYTES, where=location)
     try:
         with stream, wave.open(stream, "rb") as reader:
             channels = reader.getnchannels()

@@ -2,21 +2,51 @@
 
 The summary is a plain dict of JSON values. Times are time codes (frames);
 ``seconds`` divide by ``timeCodesPerSecond``; lengths are in stage units.
+
+Reading is defensive: :meth:`~vrz_cli.usd.stage.Asset.open` opens the root
+layer and each sublayer on its own first, so a truncated or garbage layer is
+one :class:`~vrz_cli.errors.BadDataError` naming that layer instead of USD's
+multi-line C++ text, and :func:`~vrz_cli.usd.stage.quiet_usd` keeps USD's own
+diagnostics off stderr (they go to the debug log).
 """
 
 from __future__ import annotations
 
+import contextlib
+import logging
 import os
+import re
+import stat
+from pathlib import Path
 
-from pxr import UsdGeom, UsdSkel
+from pxr import Sdf, Tf, UsdGeom, UsdSkel, UsdUtils
 
+from vrz_cli.errors import BadDataError
 from vrz_cli.usd.schemas import ACTION_LINE, HANIM_HUMANOID_API, HANIM_SITE, MOTION_GRAPH, SPEECH, VISEME_SET_API
-from vrz_cli.usd.stage import Asset
+from vrz_cli.usd.stage import Asset, printable_path, quiet_usd, tf_message
+
+logger = logging.getLogger(__name__)
+
+
+def open_asset(path: str | os.PathLike) -> Asset:
+    """Open an asset for reading (see :meth:`vrz_cli.usd.stage.Asset.open`, which checks every layer first)."""
+    return Asset.open(path)
 
 
 def asset_summary(path: str | os.PathLike) -> dict:
-    """The summary dict of the asset at ``path`` (see :mod:`vrz_cli.info`); prim paths are stage paths."""
-    asset = Asset.open(path)
+    """The summary dict of the asset at ``path`` (see :mod:`vrz_cli.info`); prim paths are stage paths.
+
+    Raises :class:`~vrz_cli.errors.BadDataError` for an asset USD cannot read (see :func:`open_asset`).
+    """
+    asset = open_asset(path)
+    try:
+        with quiet_usd():
+            return _summary(asset)
+    except Tf.ErrorException as error:
+        raise BadDataError(f"cannot read the asset: {tf_message(error)}", where=printable_path(asset.root_path)) from None
+
+
+def _summary(asset: Asset) -> dict:
     stage = asset.stage
     summary: dict = {
         "asset": asset.root_path.name,

@@ -14,12 +14,15 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
+from pxr import Sdf, UsdGeom, UsdMedia, UsdSkel, Vt
 
 from vrz_cli.core.mesh import SkinnedMesh
 from vrz_cli.core.skeleton import trs_matrices
 from vrz_cli.errors import BadDataError
-from vrz_cli.usd.humanoid import Site, apply_humanoid_api, site_names_for_tips, write_sites
-from vrz_cli.usd.integument import GeometryLevel
+from vrz_cli.hanim.naming import site_names_for_tips
+from vrz_cli.usd.humanoid import Site, apply_humanoid_api, write_sites
+from vrz_cli.usd.integument import GeometryLevel, write_geometry, write_material
+from vrz_cli.usd.schemas import SPEECH, VISEME_SET_API
 from vrz_cli.usd.skel import MOTION_SCOPE, SKELETON_PRIM, usd_matrices, write_animation, write_skeleton
 from vrz_cli.usd.stage import Asset
 
@@ -38,8 +41,6 @@ MATERIALS_SCOPE = "Materials"
 
 def write_skeleton_layer(asset: Asset, character: Character) -> None:
     """The skeleton layer: the Skeleton at ``/<Root>/Skeleton`` with rest and bind transforms, H-Anim names and sites."""
-    from pxr import Sdf, Vt
-
     skeleton_data = character.skeleton
     skeleton = skeleton_data.skeleton
     root_path = asset.default_prim.GetPath()
@@ -67,11 +68,6 @@ def write_integument_layer(asset: Asset, character: Character, levels: Sequence[
     expressions are kept as ``vrz:expression*`` attributes. The texture
     files the materials refer to are written by the caller.
     """
-    from pxr import Sdf, UsdGeom, Vt
-
-    from vrz_cli.usd.integument import write_geometry, write_material
-    from vrz_cli.usd.schemas import VISEME_SET_API
-
     root_path = asset.default_prim.GetPath()
 
     def decorate(prim, mesh: SkinnedMesh) -> None:
@@ -105,8 +101,6 @@ def write_integument_layer(asset: Asset, character: Character, levels: Sequence[
 
 def write_motion_layer(asset: Asset, character: Character) -> None:
     """The motion layer: one SkelAnimation per clip under ``/<Root>/Motion`` (time code = frame), the first bound to the Skeleton."""
-    from pxr import Sdf, UsdGeom, UsdSkel, Vt
-
     root_path = asset.default_prim.GetPath()
     joint_paths = character.skeleton.skeleton.joint_paths()
     tokens = list(character.blend_shape_tokens)
@@ -137,8 +131,6 @@ def write_motion_layer(asset: Asset, character: Character) -> None:
 
 def stage_units(stage) -> tuple[float, str]:
     """``(metersPerUnit, upAxis)`` of ``stage``; the up axis is "Y" or "Z"."""
-    from pxr import UsdGeom
-
     return UsdGeom.GetStageMetersPerUnit(stage), str(UsdGeom.GetStageUpAxis(stage))
 
 
@@ -155,10 +147,6 @@ class SpeechAudio:
 
 def speech_audio_sources(stage) -> list[SpeechAudio]:
     """The SpatialAudio of every Speech prim that has one, stage order; a missing WAV file raises BadDataError."""
-    from pxr import UsdMedia
-
-    from vrz_cli.usd.schemas import SPEECH
-
     sources = []
     for prim in stage.Traverse():
         if prim.GetTypeName() != SPEECH:

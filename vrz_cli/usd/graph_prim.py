@@ -17,6 +17,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 from pxr import Sdf, UsdGeom, UsdSkel, Vt
@@ -35,9 +36,10 @@ from vrz_cli.usd.skel import (
     write_animation,
 )
 from vrz_cli.core.names import make_identifier
-from vrz_cli.usd.stage import ENTITIES, Asset
+from vrz_cli.usd.stage import ENTITIES, Asset, check_new_output
 
 __all__ = [
+    "check_graph_output",
     "GRAPH_PRIM",
     "SkeletonInfo",
     "skeleton_info",
@@ -54,6 +56,14 @@ __all__ = [
 
 GRAPH_PRIM = "MotionGraph"
 """Name of the MotionGraph prim under the asset's default prim."""
+
+
+def check_graph_output(output: Path, force: bool, inputs: Sequence[Path]) -> None:
+    """Refuse an output that :func:`vrz_cli.usd.stage.check_new_output` refuses, or that is one of the input assets."""
+    check_new_output(output, force)
+    resolved = output.resolve()
+    if any(resolved == Path(path).resolve() or resolved == Asset.resolve_root(path).parent.resolve() for path in inputs):
+        raise UsageError("the output must be a new folder, not an input asset", where=output)
 
 
 @dataclass(frozen=True, eq=False)

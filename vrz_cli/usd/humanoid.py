@@ -10,11 +10,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from pxr import Gf, Sdf, UsdGeom, Vt
+from pxr import Gf, Sdf, Usd, UsdGeom, Vt
 
 from vrz_cli import hanim
-from vrz_cli.core.names import first_claims, unique_names, valid_identifier
 from vrz_cli.errors import BadDataError
+from vrz_cli.hanim.naming import Naming
 from vrz_cli.usd.schemas import HANIM_HUMANOID_API, HANIM_SITE
 from vrz_cli.usd.skel import SKELETON_PRIM, write_skeleton
 
@@ -27,54 +27,6 @@ class Site:
     joint: int
     offset: np.ndarray
     kind: str = "endEffector"
-
-
-@dataclass(frozen=True)
-class Naming:
-    """H-Anim names of a skeleton: convention, per-joint names ("" when unmapped)."""
-
-    convention: str
-    hanim_joints: tuple[str, ...]
-
-    def segments(self) -> tuple[str, ...]:
-        return tuple(hanim.segment_for_joint(name) or "" if name else "" for name in self.hanim_joints)
-
-    def level_of_articulation(self) -> int:
-        """The highest LOA whose joints are all present, or -1."""
-        present = set(self.hanim_joints)
-        level = -1
-        for loa in range(5):
-            if set(hanim.joint_names(loa)) <= present:
-                level = loa
-            else:
-                break
-        return level
-
-
-def resolve_naming(source_names, *, convention: str | None = None, mapping_file=None) -> Naming:
-    """H-Anim names for ``source_names`` from a mapping file, a named preset or detection."""
-    if mapping_file is not None:
-        mapping = hanim.load_mapping_file(mapping_file)
-        name = "custom"
-    elif convention and convention != "auto":
-        mapping = hanim.preset(convention)
-        name = convention
-    else:
-        detected, _score = hanim.detect_convention(list(source_names))
-        if detected is None:
-            return Naming("", first_claims(hanim.canonical_joint_name(n) or "" for n in source_names))
-        mapping = hanim.PRESETS[detected]
-        name = detected
-    return Naming(name, tuple(hanim.map_joint_names(list(source_names), mapping)))
-
-
-def site_names_for_tips(joint_names, hanim_joints, tip_parents) -> list[str]:
-    """H-Anim ``_tip`` site names for end sites, unique and valid identifiers."""
-    bases = []
-    for parent in tip_parents:
-        hanim_name = hanim_joints[parent]
-        bases.append(valid_identifier(hanim.end_effector_site(hanim_name) if hanim_name else f"{joint_names[parent]}_tip"))
-    return unique_names(bases)
 
 
 def apply_humanoid_api(skel_prim, naming: Naming, source_names) -> None:
@@ -92,14 +44,32 @@ def apply_humanoid_api(skel_prim, naming: Naming, source_names) -> None:
 def write_sites(stage, root_path, skel_path, joint_names, hanim_segments, sites) -> None:
     """Define HAnimSite prims under ``<root>/Sites``."""
     scope = UsdGeom.Scope.Define(stage, root_path.AppendChild("Sites"))
-    for site in sites:
-        prim = stage.DefinePrim(scope.GetPath().AppendChild(site.name), HANIM_SITE)
-        prim.GetAttribute("hanim:siteKind").Set(site.kind)
-        prim.GetAttribute("hanim:joint").Set(joint_names[site.joint])
-        prim.GetAttribute("hanim:segment").Set(hanim_segments[site.joint] or "")
-        offset = Gf.Vec3f(*(float(v) for v in site.offset))
-        prim.GetAttribute("hanim:offset").Set(offset)
-        prim.GetRelationship("hanim:skeleton").SetTargets([Sdf.Path(skel_path)])
+    sites = list(sites)
+    if not sites:
+        return
+    # Defining prims one by one through the stage recomposes the growing Sites
+    # scope after each (quadratic: 8,000 sites took 25 s); the same specs
+    # authored in one Sdf change block take linear time.
+    definition = Usd.SchemaRegistry().FindConcretePrimDefinition(HANIM_SITE)
+    edit_target = stage.GetEditTarget()
+    layer = edit_target.GetLayer()
+    skeleton_target = edit_target.MapToSpecPath(Sdf.Path(skel_path))
+    with Sdf.ChangeBlock():
+        for site in sites:
+            spec = Sdf.CreatePrimInLayer(layer, edit_target.MapToSpecPath(scope.GetPath().AppendChild(site.name)))
+            spec.specifier = Sdf.SpecifierDef
+            spec.typeName = HANIM_SITE
+            values = (
+                ("hanim:siteKind", site.kind),
+                ("hanim:joint", joint_names[site.joint]),
+                ("hanim:segment", hanim_segments[site.joint] or ""),
+                ("hanim:offset", Gf.Vec3f(*(float(v) for v in site.offset))),
+            )
+            for name, value in values:
+                attribute = definition.GetAttributeDefinition(name)
+                Sdf.AttributeSpec(spec, name, attribute.GetTypeName(), attribute.GetVariability()).default = value
+            relationship = Sdf.RelationshipSpec(spec, "hanim:skeleton", False)
+            relationship.targetPathList.explicitItems = [skeleton_target]
 
 
 def write_humanoid_skeleton(stage, root_path, skeleton, naming: Naming, sites, *, loa: int | None = None):

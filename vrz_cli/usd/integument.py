@@ -32,12 +32,20 @@ from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
+from pxr import Gf, Sdf, Usd, UsdGeom, UsdShade, UsdSkel, Vt
 
+from vrz_cli.core import mannequin
 from vrz_cli.core.mesh import BlendShapes, MaterialData, SkinnedMesh, TextureData
 from vrz_cli.core.precision import snap
 from vrz_cli.errors import BadDataError
+from vrz_cli.usd.skel import SKELETON_PRIM
+
+if TYPE_CHECKING:
+    from vrz_cli.core.skeleton import Skeleton
+    from vrz_cli.usd.stage import Asset
 
 LOD_VARIANT_SET = "lod"
 MATERIAL_SUBSET_FAMILY = "materialBind"
@@ -55,8 +63,6 @@ def write_skinned_mesh(stage, mesh_path, skel_path, mesh: SkinnedMesh, *, materi
     ``custom_data`` is added to ``mesh.custom_data`` on the prim. Returns the
     UsdGeom.Mesh.
     """
-    from pxr import Gf, Sdf, UsdGeom, UsdShade, UsdSkel, Vt
-
     data = dict(mesh.custom_data)
     data.update(custom_data or {})
     if mesh.thumbnail:
@@ -147,8 +153,6 @@ def read_skinned_mesh(mesh_prim, skeleton_joint_tokens: list[str]) -> SkinnedMes
     (per ``materialBind`` subset) and the ``vrz:`` metadata written by
     :func:`write_skinned_mesh` are read too.
     """
-    from pxr import UsdGeom, UsdSkel
-
     mesh = UsdGeom.Mesh(mesh_prim)
     where = str(mesh_prim.GetPath())
     points = np.array(mesh.GetPointsAttr().Get() or [], dtype=np.float64).reshape(-1, 3)
@@ -229,8 +233,6 @@ def _string_list(prim, name: str) -> list[str]:
 
 def _read_blend_shapes(mesh_prim, binding, vertex_count: int):
     """Blend-shape tokens and dense (S, V, 3) offsets / normal offsets of a bound mesh."""
-    from pxr import UsdSkel
-
     where = str(mesh_prim.GetPath())
     names = [str(token) for token in (binding.GetBlendShapesAttr().Get() or [])]
     if not names:
@@ -261,8 +263,6 @@ def _read_blend_shapes(mesh_prim, binding, vertex_count: int):
 
 def _read_bound_materials(mesh_prim, triangle_faces: np.ndarray, face_count: int):
     """Materials bound to the mesh or its ``materialBind`` subsets, and the slot of every triangle."""
-    from pxr import UsdShade
-
     binding_api = UsdShade.MaterialBindingAPI(mesh_prim)
     subsets = binding_api.GetMaterialBindSubsets()
     if subsets:
@@ -335,8 +335,6 @@ def write_material(stage, material_path, material: MaterialData):
     cutoff, double-sidedness, ``KHR_materials_unlit``) are kept in the
     material's ``vrz:`` custom data for the way back.
     """
-    from pxr import Gf, Sdf, UsdShade
-
     if material.alpha_mode not in ALPHA_MODES:
         raise BadDataError(f"alpha mode must be one of {ALPHA_MODES}, got {material.alpha_mode!r}", where=str(material_path))
     usd_material = UsdShade.Material.Define(stage, material_path)
@@ -452,8 +450,6 @@ def _input_value(shader, name: str, default):
 
 def _read_texture(texture_prim) -> tuple[TextureData, tuple[float, ...], tuple[float, ...]]:
     """A texture reference plus the UsdUVTexture scale and bias."""
-    from pxr import UsdShade
-
     shader = UsdShade.Shader(texture_prim)
     asset = _input_value(shader, "file", None)
     file_text = asset.path if asset is not None else ""
@@ -488,8 +484,6 @@ def _read_texture(texture_prim) -> tuple[TextureData, tuple[float, ...], tuple[f
 
 def read_material(usd_material) -> MaterialData:
     """The :class:`MaterialData` of a UsdPreviewSurface material (as written by :func:`write_material`)."""
-    from pxr import UsdShade
-
     prim = usd_material.GetPrim()
     name = prim.GetCustomDataByKey("vrz:sourceName") or prim.GetName()
     surface = usd_material.ComputeSurfaceSource()[0] if usd_material.ComputeSurfaceSource() else None
@@ -551,8 +545,6 @@ def _write_blend_shapes(stage, mesh_prim, shapes: BlendShapes, vertex_count: int
     are. ``vrz:sourceBlendShapeNames`` is written when the shapes have source
     names, ``vrz:defaultBlendShapeWeights`` when they have default weights.
     """
-    from pxr import Sdf, UsdSkel, Vt
-
     offsets = snap(shapes.offsets, dtype=np.float64)
     if offsets.shape != (shapes.count, vertex_count, 3):
         raise BadDataError(f"blend-shape offsets have shape {offsets.shape!r}, expected ({shapes.count}, {vertex_count}, 3)",
@@ -608,8 +600,6 @@ def write_geometry(stage, scope_path, skel_path, levels: Sequence[GeometryLevel]
     mesh)`` is called for every mesh written, inside its variant, so callers
     can add API schemas there. Returns the mesh paths of the first level.
     """
-    from pxr import UsdGeom
-
     if not levels:
         raise BadDataError("no geometry level to write", where=str(scope_path))
     scope = UsdGeom.Scope.Define(stage, scope_path)
@@ -642,22 +632,49 @@ def write_geometry(stage, scope_path, skel_path, levels: Sequence[GeometryLevel]
     return first_paths
 
 
+def write_mannequin_layer(asset: Asset, skeleton: Skeleton, tips, mode: str) -> None:
+    """The integument layer of a skeleton-only asset: the generated mannequin at ``/<Root>/Mannequin``.
+
+    ``mode`` is a :data:`vrz_cli.core.mannequin.SKIN_MODES` entry, ``tips``
+    the ``(joint, offset)`` limb tips of :func:`vrz_cli.core.mannequin.build_mannequin`;
+    the mesh binds to ``/<Root>/Skeleton`` and records ``vrz:mannequin = mode``.
+    """
+    mesh = mannequin.build_mannequin(skeleton, mode=mode, tips=tips)
+    root_path = asset.default_prim.GetPath()
+    with asset.controller("integument") as controller:
+        write_skinned_mesh(
+            controller.stage,
+            root_path.AppendChild("Mannequin"),
+            root_path.AppendChild(SKELETON_PRIM),
+            mesh,
+            custom_data={"vrz:mannequin": mode},
+        )
+
+
 # ---------------------------------------------------------------------------
 # Reading the meshes and LOD variants back
 
 
-def bound_meshes(stage, skel_prim, joint_tokens: list[str]) -> list[SkinnedMesh]:
-    """Every skinned UsdGeom Mesh on ``stage`` bound to ``skel_prim``, read with :func:`read_skinned_mesh` (stage order)."""
-    from pxr import UsdGeom, UsdSkel
+def bound_mesh_prims(stage, skel_prim) -> list:
+    """The UsdGeom Mesh prims with a SkelBindingAPI whose (inherited) ``skel:skeleton`` is ``skel_prim``, stage order.
 
+    The binding is resolved as UsdSkel does: the nearest ``skel:skeleton``
+    on the mesh or an ancestor, so meshes under a bound SkelRoot count too.
+    """
+    skel_path = skel_prim.GetPath()
     meshes = []
     for prim in stage.Traverse():
         if not prim.IsA(UsdGeom.Mesh) or not prim.HasAPI(UsdSkel.BindingAPI):
             continue
-        targets = UsdSkel.BindingAPI(prim).GetSkeletonRel().GetTargets()
-        if targets and targets[0] == skel_prim.GetPath():
-            meshes.append(read_skinned_mesh(prim, joint_tokens))
+        skeleton = UsdSkel.BindingAPI(prim).GetInheritedSkeleton()
+        if skeleton and skeleton.GetPrim().GetPath() == skel_path:
+            meshes.append(prim)
     return meshes
+
+
+def bound_meshes(stage, skel_prim, joint_tokens: list[str]) -> list[SkinnedMesh]:
+    """:func:`bound_mesh_prims` of ``skel_prim``, each read with :func:`read_skinned_mesh`."""
+    return [read_skinned_mesh(prim, joint_tokens) for prim in bound_mesh_prims(stage, skel_prim)]
 
 
 def lod_variant_prims(stage) -> list:
@@ -678,8 +695,6 @@ def lod_variant_selected(stage, prim, variant: str) -> Iterator[None]:
     The selection is authored on the session layer, so no asset file
     changes; the previous selection comes back afterwards.
     """
-    from pxr import Usd
-
     variant_set = prim.GetVariantSet(LOD_VARIANT_SET)
     selected = variant_set.GetVariantSelection()
     with Usd.EditContext(stage, stage.GetSessionLayer()):

@@ -21,7 +21,8 @@ import numpy as np
 from pxr import Sdf, UsdGeom, Vt
 
 from vrz_cli.core.skeleton import Skeleton
-from vrz_cli.usd.humanoid import Naming, Site, apply_humanoid_api, site_names_for_tips, write_sites
+from vrz_cli.hanim.naming import Naming, site_names_for_tips
+from vrz_cli.usd.humanoid import Site, apply_humanoid_api, write_sites
 from vrz_cli.usd.skel import MOTION_SCOPE, SKELETON_PRIM, bind_animation, write_animation, write_skeleton
 from vrz_cli.usd.stage import Asset
 

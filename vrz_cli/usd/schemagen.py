@@ -21,6 +21,7 @@ from pathlib import Path
 from pxr import Plug, Sdf
 
 from vrz_cli.errors import BadDataError
+from vrz_cli.usd.schemas import SOURCE_SCHEMA_DIR
 
 PLUGIN_NAME = "vrzSchemas"
 _TYPE_PREFIX = "Vrz"
@@ -114,8 +115,6 @@ def generate(schema_path: str | os.PathLike) -> tuple[str, str]:
 
 def default_schema_dir() -> Path:
     """The schema source folder of a source checkout: ``<repo>/schemas/usd``."""
-    from vrz_cli.usd.schemas import SOURCE_SCHEMA_DIR
-
     return SOURCE_SCHEMA_DIR
 
 

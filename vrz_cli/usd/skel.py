@@ -17,7 +17,8 @@ from pxr import Sdf, UsdSkel, Vt
 
 from vrz_cli.core import quat
 from vrz_cli.errors import BadDataError, UsageError
-from vrz_cli.core.skeleton import Skeleton, forward_kinematics, trs_matrices
+from vrz_cli.core.skeleton import Skeleton, decompose_matrices, forward_kinematics, trs_matrices
+from vrz_cli.usd.schemas import HANIM_SITE
 
 SKELETON_PRIM = "Skeleton"
 SITES_SCOPE = "Sites"
@@ -53,8 +54,6 @@ def rest_scales(skel_prim, joint_count: int) -> np.ndarray:
 
 def end_sites(stage, skel_prim, skeleton: Skeleton) -> list[tuple[int, np.ndarray]]:
     """``(joint index, offset)`` of the end-effector HAnimSites of ``skel_prim``; offsets (3,) in the joint's frame, stage units."""
-    from vrz_cli.usd.schemas import HANIM_SITE
-
     lookup = {name: index for index, name in enumerate(skeleton.joint_names)}
     sites = []
     for prim in stage.Traverse():
@@ -67,18 +66,6 @@ def end_sites(stage, skel_prim, skeleton: Skeleton) -> list[tuple[int, np.ndarra
         if joint in lookup:
             sites.append((lookup[joint], np.array(prim.GetAttribute("hanim:offset").Get(), dtype=np.float64)))
     return sites
-
-
-def decompose_matrices(matrices: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Split (…, 4, 4) column-vector TRS matrices into translations, rotations (x y z w) and scales."""
-    translations = matrices[..., :3, 3]
-    basis = matrices[..., :3, :3]
-    scales = np.linalg.norm(basis, axis=-2)
-    determinant = np.linalg.det(basis)
-    # A mirrored basis is folded into a negative X scale so the rotation stays proper.
-    scales[..., 0] = np.where(determinant < 0, -scales[..., 0], scales[..., 0])
-    rotation_matrices = basis / np.where(scales == 0, 1.0, scales)[..., None, :]
-    return translations, quat.from_matrix(rotation_matrices), scales
 
 
 def write_skeleton(stage, path, skeleton: Skeleton):

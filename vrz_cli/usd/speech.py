@@ -41,7 +41,7 @@ import math
 from types import MappingProxyType
 
 import numpy as np
-from pxr import Sdf, Usd, UsdGeom, UsdMedia, UsdSkel, Vt
+from pxr import Sdf, UsdGeom, UsdMedia, UsdSkel, Vt
 
 from vrz_cli.core.skeleton import forward_kinematics, trs_matrices
 from vrz_cli.errors import BadDataError
@@ -100,19 +100,6 @@ def skeleton_path(skel_prim) -> str:
 
 
 # --------------------------------------------------------------------------- faces and viseme sets
-
-
-def bound_meshes(stage, skel_prim) -> list:
-    """Mesh prims whose (inherited) skeleton binding is ``skel_prim``, in namespace order."""
-    skel_path = skel_prim.GetPath()
-    meshes = []
-    for prim in Usd.PrimRange(stage.GetPseudoRoot()):
-        if not prim.IsA(UsdGeom.Mesh) or not prim.HasAPI(UsdSkel.BindingAPI):
-            continue
-        skeleton = UsdSkel.BindingAPI(prim).GetInheritedSkeleton()
-        if skeleton and skeleton.GetPrim().GetPath() == skel_path:
-            meshes.append(prim)
-    return meshes
 
 
 def read_viseme_set(prim, blend_shapes) -> tuple[str, dict[str, tuple[tuple[str, float], ...]]]:

@@ -19,6 +19,16 @@ atomic: a temporary file in the same folder, then ``os.replace``. A new asset
 is assembled in a hidden staging folder and renamed into place, so a failed
 step leaves either the previous asset or nothing.
 
+What counts as an asset, and may be replaced (``force``): a folder holding
+the root layer ``<folder name>.usda`` that declares itself one — the
+customLayerData entry ``vrz = {int asset = 1}`` (:data:`ASSET_MARKER`), or,
+for assets written before the marker, entity sublayers only — and otherwise
+only entity layers, :data:`KNOWN_FILES`, :data:`KNOWN_FOLDERS` and vrz's own
+hidden working files; an empty folder may be replaced too. Anything else
+(a user's folder, a file, the current folder) is refused, never replaced. Writers of one output are serialised by
+a lock beside it, and staging folders left by a killed process are removed
+by the next run (:mod:`vrz_cli.io.atomic`).
+
 Time: every layer carries the asset's ``timeCodesPerSecond`` so sublayers are
 never retimed; samples are authored at integer time codes = frames.
 """
@@ -26,18 +36,23 @@ never retimed; samples are authored at integer time codes = frames.
 from __future__ import annotations
 
 import contextlib
+import logging
 import os
+import re
 import shutil
-import tempfile
+import stat
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Iterator
 
-from pxr import Sdf, Tf, Usd, UsdGeom
+from pxr import Sdf, Tf, Usd, UsdGeom, UsdUtils
 
 from vrz_cli.core.names import make_identifier
-from vrz_cli.io.atomic import atomic_output, make_folder
+from vrz_cli.io.atomic import (atomic_output, is_working_file, make_parent, make_staging_folder, named_path, output_lock,
+                               path_kind, remove_stale)
 from vrz_cli.errors import BadDataError, LayerPermissionError, UsageError, output_exists_error
+
+logger = logging.getLogger(__name__)
 
 
 ENTITIES = ("skeleton", "motion", "integument", "musculature", "speech", "graph")
@@ -52,6 +67,15 @@ USDC_THRESHOLD = 50_000
 # go into a crate integument layer: as text they run to tens of MB and parse slowly.
 INTEGUMENT_USDC_VALUES = 300_000
 
+
+ASSET_MARKER = ("vrz", "asset", 1)
+"""The root layer's customLayerData entry that marks a vrz asset: ``vrz = {int asset = 1}``."""
+KNOWN_FILES = frozenset({"speech.wav", "retarget-report.json"})
+"""Files besides layers that steps write into an asset folder."""
+KNOWN_FOLDERS = frozenset({"textures"})
+"""Folders that steps write into an asset folder."""
+# A root layer larger than this is not one vrz wrote (they hold metadata and sublayers only).
+_ROOT_LAYER_MAX_BYTES = 1 << 20
 
 MOTION_LAYER_FORMATS = ("auto", *LAYER_FORMATS)
 """Values of a step's ``layer_format`` for its motion layer: auto, usda or usdc."""
@@ -83,19 +107,116 @@ def _atomic_export(layer, final_path: Path) -> None:
             raise BadDataError("could not write layer", where=final_path)
 
 
-def check_new_output(folder: Path, force: bool) -> None:
-    """Refuse an output folder named after an entity layer, or an existing one without ``force``."""
+def _declares_asset(root: Path) -> bool:
+    """Whether the file ``root`` is a vrz root layer: the :data:`ASSET_MARKER`, or (older assets) entity sublayers only."""
+    try:
+        info = os.lstat(root)
+    except OSError:
+        return False
+    if not stat.S_ISREG(info.st_mode) or info.st_size > _ROOT_LAYER_MAX_BYTES:
+        return False
+    try:
+        layer = Sdf.Layer.OpenAsAnonymous(str(root), metadataOnly=True)
+    except Tf.ErrorException:
+        return False
+    if layer is None:
+        return False
+    key, field_name, value = ASSET_MARKER
+    marker = dict(layer.customLayerData or {}).get(key)
+    if isinstance(marker, dict) and marker.get(field_name) == value:
+        return True
+    sublayers = list(layer.subLayerPaths)
+    return bool(layer.defaultPrim) and bool(sublayers) and all(
+        Path(entry).parent == Path(".") and Path(entry).stem in ENTITIES and Path(entry).suffix[1:] in LAYER_FORMATS
+        for entry in sublayers)
+
+
+def foreign_reason(path: str | os.PathLike) -> str | None:
+    """Why the existing ``path`` is not a vrz asset vrz may replace, or None when it is one (or nothing is there)."""
+    path = Path(path)
+    try:
+        info = os.lstat(path)
+    except FileNotFoundError:
+        return None
+    except OSError as error:
+        return (error.strerror or "cannot be read").lower()
+    if stat.S_ISLNK(info.st_mode):
+        return "it is a symbolic link"
+    if not stat.S_ISDIR(info.st_mode):
+        return f"it is {path_kind(info.st_mode) or 'a file'}"
+    try:
+        if not any(not is_working_file(entry.name) for entry in os.scandir(path)):
+            return None  # an empty folder holds nothing to lose
+    except OSError as error:
+        return (error.strerror or "cannot be read").lower()
+    root = path / f"{path.resolve().name}.usda"
+    if not _declares_asset(root):
+        return f"it has no vrz root layer {root.name!r}"
+    try:
+        entries = list(os.scandir(path))
+    except OSError as error:
+        return (error.strerror or "cannot be read").lower()
+    for entry in sorted(entries, key=lambda item: item.name):
+        name = entry.name
+        if name == root.name or is_working_file(name):
+            continue
+        if entry.is_file(follow_symlinks=False) and (
+                name in KNOWN_FILES or (Path(name).stem in ENTITIES and Path(name).suffix[1:] in LAYER_FORMATS)):
+            continue
+        if entry.is_dir(follow_symlinks=False) and name in KNOWN_FOLDERS:
+            continue
+        return f"it holds {name!r}, which vrz does not write"
+    return None
+
+
+def check_new_output(folder: str | os.PathLike, force: bool) -> None:
+    """Refuse an output folder vrz may not write: see below; an existing asset only with ``force``.
+
+    Refused: a path that does not end in a name (``.``, ``..``), a folder named
+    after an entity layer, the current folder or one above it, and anything
+    existing that is not a vrz asset (:func:`foreign_reason`): those are
+    never replaced, ``force`` or not.
+    """
+    folder = named_path(folder)
     if folder.name in ENTITIES:
         # The root layer <name>.usda would be the entity layer of that name.
         raise UsageError(f"an asset may not be named after a layer ({folder.name!r}); choose another output name", where=folder)
-    if folder.exists() and not force:
+    if not os.path.lexists(folder):
+        return
+    resolved = folder.resolve()
+    here = Path.cwd().resolve()
+    if resolved == here or resolved in here.parents:
+        raise UsageError(f"{str(folder)!r} is the current folder or holds it; not replacing it")
+    reason = foreign_reason(folder)
+    if reason is not None:
+        raise UsageError(f"{str(folder)!r} is not a vrz asset ({reason}); not replacing it")
+    if not force:
         raise output_exists_error(folder)
 
 
+@contextlib.contextmanager
+def _new_output(folder: Path, force: bool) -> Iterator[Path]:
+    """Checks, the output lock and a fresh staging folder beside ``folder`` (removed at the end)."""
+    check_new_output(folder, force)
+    make_parent(folder)
+    with output_lock(folder):
+        # Again under the lock: another writer may have finished meanwhile.
+        check_new_output(folder, force)
+        remove_stale(folder.parent)
+        staging = make_staging_folder(folder)
+        try:
+            yield staging
+        finally:
+            shutil.rmtree(staging, ignore_errors=True)
+
+
 def _move_into_place(staging: Path, final: Path) -> None:
-    """Rename a finished folder to ``final``; an existing one is swapped out only then."""
-    if final.exists():
-        retired = Path(tempfile.mkdtemp(prefix=f".{final.name}.old.", dir=final.parent))
+    """Rename a finished folder to ``final``; an existing asset is swapped out only then."""
+    if os.path.lexists(final):
+        reason = foreign_reason(final)
+        if reason is not None:
+            raise UsageError(f"{str(final)!r} is not a vrz asset ({reason}); not replacing it")
+        retired = make_staging_folder(final, "old.")
         os.replace(final, retired / final.name)
         os.replace(staging, final)
         shutil.rmtree(retired, ignore_errors=True)
@@ -307,11 +428,26 @@ class Asset:
     @classmethod
     def open(cls, path: str | os.PathLike, *, only: tuple[str, ...] | None = None) -> "Asset":
         """Open an asset; ``only`` names the default prim's children to compose (all when None)."""
+        if printable_path(path) != os.fspath(path):
+            raise BadDataError("cannot open layer: USD refuses paths with control characters", where=printable_path(path))
         root = cls.resolve_root(path)
-        try:
-            return cls(root, only)
-        except Tf.ErrorException as error:
-            raise BadDataError(f"cannot open as USD: {_first_line(error)}", where=root) from None
+        where = printable_path(root)
+        # A root layer the kernel will not let us read is a permission error (exit 2),
+        # not bad data; non-blocking, so a FIFO cannot hang here.
+        os.close(os.open(root, os.O_RDONLY | os.O_NONBLOCK))
+        with quiet_usd():
+            # Each layer on its own first: a truncated or garbage sublayer is one error
+            # naming it, where USD would skip it with a warning and compose the rest.
+            # Held until the stage is composed, so USD reuses them instead of parsing twice.
+            layers = [open_layer_file(root)]
+            for sublayer in layers[0].subLayerPaths:
+                sublayer_path = Path(sublayer) if os.path.isabs(sublayer) else root.parent / sublayer
+                if sublayer_path.exists() or sublayer_path.is_symlink():
+                    layers.append(open_layer_file(sublayer_path))
+            try:
+                return cls(root, only)
+            except Tf.ErrorException as error:
+                raise BadDataError(f"cannot open layer: {tf_message(error)}", where=where) from None
 
     @classmethod
     @contextlib.contextmanager
@@ -322,20 +458,15 @@ class Asset:
         only with ``force``; it is swapped out only after the new asset is
         complete.
         """
-        folder = Path(folder)
-        check_new_output(folder, force)
+        folder = named_path(folder)
         if settings.motion_format not in LAYER_FORMATS:
             raise UsageError(f"layer format must be one of {LAYER_FORMATS}, got {settings.motion_format!r}")
-        folder.parent.mkdir(parents=True, exist_ok=True)
-        staging = make_folder(tempfile.mkdtemp(prefix=f".{folder.name}.", dir=folder.parent))
-        try:
+        with _new_output(folder, force) as staging:
             root = cls._write_new(staging, folder.name, settings)
             asset = cls(root)
             yield asset
             asset.close()
             _move_into_place(staging, folder)
-        finally:
-            shutil.rmtree(staging, ignore_errors=True)
 
     @classmethod
     @contextlib.contextmanager
@@ -350,14 +481,11 @@ class Asset:
         """
         source_root = cls.resolve_root(source)
         source_folder = source_root.parent.resolve()
-        output = Path(output)
+        output = named_path(output)
         target = output.resolve()
         if target == source_folder or source_folder in target.parents:
             raise UsageError("the output must be a new folder outside the source asset", where=output)
-        check_new_output(output, force)
-        output.parent.mkdir(parents=True, exist_ok=True)
-        staging = make_folder(tempfile.mkdtemp(prefix=f".{output.name}.", dir=output.parent))
-        try:
+        with _new_output(output, force) as staging:
             copy = staging / output.name
             shutil.copytree(source_folder, copy, ignore=shutil.ignore_patterns(".*"), copy_function=_link_or_copy)
             root = copy / f"{output.name}.usda"
@@ -369,8 +497,6 @@ class Asset:
             yield asset
             asset.close()
             _move_into_place(copy, output)
-        finally:
-            shutil.rmtree(staging, ignore_errors=True)
 
     @staticmethod
     def _write_new(folder: Path, name: str, settings: StageSettings) -> Path:
@@ -389,6 +515,8 @@ class Asset:
         root = Sdf.Layer.CreateAnonymous(".usda")
         root.subLayerPaths = sublayers
         root.defaultPrim = prim_name
+        key, field_name, value = ASSET_MARKER
+        root.customLayerData = {key: {field_name: value}}
         _set_layer_time_metadata(root, settings.time_codes_per_second)
         root.pseudoRoot.SetInfo(UsdGeom.Tokens.upAxis, settings.up_axis)
         root.pseudoRoot.SetInfo(UsdGeom.Tokens.metersPerUnit, float(settings.meters_per_unit))
@@ -425,6 +553,16 @@ class Asset:
 
     def find_layer(self, identifier: str):
         return Sdf.Layer.Find(identifier)
+
+    def own_files(self) -> frozenset[Path]:
+        """Resolved paths of every file of the asset: its folder's files (textures, audio …) and its layers."""
+        files = {self.folder.resolve()}
+        for path in self.folder.rglob("*"):
+            files.add(path.resolve())
+        for layer in self.all_layers():
+            if not layer.anonymous and layer.realPath:
+                files.add(Path(layer.realPath).resolve())
+        return frozenset(files)
 
     def entities(self) -> tuple[str, ...]:
         return tuple(entity for entity in ENTITIES if entity in self._layer_files)
@@ -493,10 +631,59 @@ class Asset:
         self.stage = None
 
 
-def _first_line(error: Exception) -> str:
-    """The human part of a Tf error: the quoted message after the C++ location."""
-    lines = str(error).strip().splitlines()
-    text = lines[0] if lines else type(error).__name__
-    if " : " in text:
-        text = text.rsplit(" : ", 1)[1].strip().strip("'")
+def printable_path(path: str | os.PathLike) -> str:
+    """``path`` for a one-line message: as it is, or escaped (``\\n``) when it holds control characters."""
+    text = os.fspath(path)
+    if any(ord(character) < 32 or ord(character) == 127 for character in text):
+        return text.encode("unicode_escape").decode("ascii")
     return text
+
+
+def tf_message(error: Exception) -> str:
+    """The human part of a USD (Tf) error: the first quoted message after the C++ location, on one line."""
+    text = str(error).strip()
+    message = (text.splitlines() or [type(error).__name__])[0]
+    for line in text.splitlines():
+        line = line.strip()
+        if " : '" in line:
+            message = line.split(" : '", 1)[1].rstrip("'").strip() or type(error).__name__
+            break
+    # C++ namespaces in parser rule names are noise to a reader.
+    return re.sub(r"pxrInternal_\w+?__pxrReserved__::", "", message)
+
+
+@contextlib.contextmanager
+def quiet_usd():
+    """USD's warnings and status messages go to the debug log instead of stderr while this is active."""
+    delegate = UsdUtils.CoalescingDiagnosticDelegate()
+    try:
+        yield
+    finally:
+        for diagnostic in delegate.TakeUncoalescedDiagnostics():
+            logger.debug("USD: %s", diagnostic.commentary)
+        del delegate
+
+
+def open_layer_file(path: Path):
+    """Open one layer file, or raise one BadDataError line naming it (never multi-line C++ text)."""
+    where = printable_path(path)
+    if where != os.fspath(path):
+        raise BadDataError("cannot open layer: USD refuses paths with control characters", where=where)
+    try:
+        info = path.stat()
+    except FileNotFoundError:
+        raise BadDataError("cannot open layer: no such file", where=where) from None
+    if not stat.S_ISREG(info.st_mode):
+        # A FIFO or device would block USD's reader or stream forever.
+        raise BadDataError("cannot open layer: not a regular file", where=where)
+    # A file we may not read is the caller's permission problem (exit 2), not bad data.
+    with open(path, "rb"):
+        pass
+    try:
+        layer = Sdf.Layer.FindOrOpen(str(path))
+    except Tf.ErrorException as error:
+        raise BadDataError(f"cannot open layer: {tf_message(error)}", where=where) from None
+    if layer is None:
+        raise BadDataError("cannot open layer: not a USD layer", where=where)
+    return layer
+

@@ -18,8 +18,15 @@ import numpy as np
 from vrz_cli.core.names import unique_names
 from vrz_cli.errors import UsageError
 
-MAX_JOINTS = 65_536
-"""Most ROOT/JOINT entries (and, separately, End Sites) one file may declare."""
+MAX_JOINTS = 4_096
+"""Most ROOT/JOINT entries (and, separately, End Sites) one file may declare.
+
+Motion-capture skeletons have 20–100 joints, game and film rigs with fingers
+and face joints a few hundred, the largest production rigs about 1,000; 4,096
+leaves room for those. Past it every later step grows with the joint count
+(a mannequin capsule of about 200 vertices per bone, one site per End Site),
+so a file of 20,000 sibling joints is refused at its first joint over the
+limit instead of running for minutes."""
 
 MAX_CHANNELS_PER_JOINT = 6
 

@@ -18,7 +18,8 @@ import warnings
 
 import numpy as np
 
-from vrz_cli.errors import BadDataError, ParseError, UsageError
+from vrz_cli.errors import ParseError, UsageError
+from vrz_cli.io.inputs import read_regular_file
 from vrz_cli.io.bvh.file import CHANNEL_BY_LOWER, MAX_CHANNELS_PER_JOINT, MAX_JOINTS, BvhEndSite, BvhFile
 
 logger = logging.getLogger(__name__)
@@ -45,23 +46,21 @@ _LEADING_SEPARATORS = re.compile(rb"[ \t\n]*")
 
 _MAX_SHOWN = 40
 
+MAX_BVH_BYTES = 4 << 30
+"""Largest BVH file read (4 GiB): hours of dense capture are a few hundred MB."""
+
 
 def read_bvh(path: str | os.PathLike, *, lenient: bool = False) -> BvhFile:
     """Read and parse the BVH file at ``path``; see :func:`parse_bvh`.
 
-    A missing or unreadable path is a :class:`UsageError`; bad content is a
-    :class:`ParseError` whose ``where`` is ``path:line``.
+    A missing or unreadable path, or one that is not a regular file (a FIFO,
+    a device, a folder), is a :class:`UsageError`; bad content is a
+    :class:`ParseError` whose ``where`` is ``path:line``. Files larger than
+    :data:`MAX_BVH_BYTES` are refused before they are read.
     """
     where = os.fspath(path)
-    try:
-        with open(where, "rb") as stream:
-            raw = stream.read()
-    except FileNotFoundError:
-        raise UsageError(f"BVH file not found: {where!r}", where=where) from None
-    except (IsADirectoryError, PermissionError, NotADirectoryError) as error:
-        raise UsageError(f"cannot read BVH file {where!r}: {error.strerror}", where=where) from None
-    except OSError as error:
-        raise BadDataError(f"cannot read BVH file {where!r}: {error.strerror}", where=where) from None
+    # A FIFO or device is refused without blocking; a folder or a missing path is a usage error.
+    raw = read_regular_file(where, what="BVH file", max_bytes=MAX_BVH_BYTES, error=UsageError)
     return parse_bvh(raw, lenient=lenient, name=where)
 
 
@@ -327,7 +326,7 @@ class _Parser:
                 raise self.error(f"JOINT {_shown(name)!r} inside an End Site")
             parent = stack[-1][1]
         if len(self.joint_names) >= MAX_JOINTS:
-            raise self.error(f"more than {MAX_JOINTS} joints; at {_shown(name)!r}")
+            raise self.error(f"more than {MAX_JOINTS} joints, the most a BVH skeleton may have; at {_shown(name)!r}")
         index = len(self.joint_names)
         self.joint_names.append(name)
         self.parents.append(parent)
@@ -350,7 +349,7 @@ class _Parser:
         if not stack or stack[-1][0] != "joint":
             raise self.error("End Site outside a joint")
         if len(self.end_sites) >= MAX_JOINTS:
-            raise self.error(f"more than {MAX_JOINTS} End Sites")
+            raise self.error(f"more than {MAX_JOINTS} End Sites, the most a BVH skeleton may have")
         self.end_sites.append([stack[-1][1], None, self.line_number])
         return ["end", len(self.end_sites) - 1, self.line_number], opens_now
 

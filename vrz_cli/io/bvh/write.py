@@ -202,27 +202,13 @@ def format_bvh(
     return header + (row_format * frame_count) % tuple(cleaned.ravel().tolist())
 
 
-def write_bvh(
-    path: str | os.PathLike,
-    joint_names: Sequence[str],
-    parents: np.ndarray,
-    offsets: np.ndarray,
-    channels: Sequence[Sequence[str]],
-    end_sites: Sequence[BvhEndSite],
-    local_translations: np.ndarray,
-    local_rotations: np.ndarray,
-    frame_time: float,
-    *,
-    precision: int = 6,
-) -> None:
-    """Write :func:`format_bvh` output to ``path`` atomically.
+def write_bvh(path: str | os.PathLike, *motion, **options) -> None:
+    """Write ``format_bvh(*motion, **options)`` to ``path`` atomically.
 
-    The text goes to a temporary file in the same directory, which then
-    replaces ``path`` in one ``os.replace``: readers see the old file or the
-    new one, never half of it.
+    The arguments after ``path`` are :func:`format_bvh`'s (one signature,
+    documented there). The text goes to a temporary file in the same
+    directory, which then replaces ``path`` in one ``os.replace``: readers
+    see the old file or the new one, never half of it; bad motion raises
+    before anything is written.
     """
-    text = format_bvh(
-        joint_names, parents, offsets, channels, end_sites, local_translations, local_rotations, frame_time,
-        precision=precision,
-    )
-    write_text(path, text)
+    write_text(path, format_bvh(*motion, **options))

@@ -8,13 +8,13 @@ scaled by the key interval.
 from __future__ import annotations
 
 import logging
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from vrz_cli.core import quat
-from vrz_cli.errors import BadDataError, ParseError, UsageError
+from vrz_cli.core.limits import check_frame_rate, check_joint_samples
+from vrz_cli.errors import BadDataError, ParseError
 from vrz_cli.io.gltf.fields import float_accessor, json_array, json_index, json_object, unique_identifiers
 from vrz_cli.io.gltf.read import GltfDocument, json_pointer
 from vrz_cli.io.gltf.skeleton import ScalePlan
@@ -50,9 +50,7 @@ class CharacterClip:
 
 def frame_rate(doc: GltfDocument, requested: float | None) -> float:
     if requested is not None:
-        if isinstance(requested, bool) or not isinstance(requested, (int, float)) or not math.isfinite(requested) or requested <= 0:
-            raise UsageError(f"frames per second must be a positive number, got {requested!r}")
-        return float(requested)
+        return check_frame_rate(requested)
     times = []
     for animation_index, animation in enumerate(json_array(doc.json, "animations", doc.source)):
         samplers = animation.get("samplers") if isinstance(animation, dict) else None
@@ -163,6 +161,9 @@ def read_clips(doc: GltfDocument, joint_of_node: dict[int, int], node_trs, plan:
             duration = max(duration, float(times[-1]))
             parsed.append((node, path, times, values, interpolation))
         frame_count = int(round(duration * frames_per_second)) + 1
+        # Before the arrays: a last key at 1e9 s or a huge rate must not exhaust memory.
+        check_joint_samples(frame_count, len(joint_nodes) + len(default_weights), f"animation {animation_index}",
+                            where=where, error=BadDataError)
         grid = np.arange(frame_count) / frames_per_second
         joint_count = len(joint_nodes)
         translations = np.broadcast_to(node_translations[joint_nodes], (frame_count, joint_count, 3)).copy()

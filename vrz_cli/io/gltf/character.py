@@ -61,6 +61,7 @@ from vrz_cli.errors import BadDataError, ParseError
 from vrz_cli.io.gltf.animation import CharacterClip, frame_rate, read_clips
 from vrz_cli.io.gltf.fields import json_array, json_index, json_numbers, json_object, unique_identifiers
 from vrz_cli.io.gltf.materials import TEXTURES_FOLDER, ImageData, ImageTable, read_materials
+from vrz_cli.io.textures import MAX_IMAGE_PIXELS
 from vrz_cli.io.gltf.primitives import merge_primitives, read_primitive, target_names
 from vrz_cli.io.gltf.read import GltfDocument, json_pointer, read_gltf
 from vrz_cli.io.gltf.skeleton import (
@@ -74,7 +75,7 @@ from vrz_cli.io.gltf.skeleton import (
     select_joint_nodes,
 )
 from vrz_cli.io.gltf.vrm import VisemeMapping, check_humanoid_hierarchy, viseme_mapping, vrm_expressions, vrm_humanoid
-from vrz_cli.usd.humanoid import Naming, resolve_naming
+from vrz_cli.hanim.naming import Naming, resolve_naming
 
 logger = logging.getLogger(__name__)
 
@@ -90,6 +91,11 @@ class ReadOptions:
     ``frames_per_second``: the frame grid of the clips (default: the rate the
     keyframes fall on). ``max_influences``: joints kept per vertex (1…8).
     ``uv``: ``"keep"`` or ``"auto"`` (xatlas UVs for meshes that have none).
+    ``allow_outside``: folders besides the file's own from which buffer and
+    image URIs may be read (by default a URI that leaves the file's folder,
+    by an absolute path, ``..`` or a symbolic link, is refused).
+    ``max_image_pixels``: the most pixels (width × height) an image may
+    declare in its header (default 8192 × 8192).
     """
 
     convention: str | None = None
@@ -97,6 +103,8 @@ class ReadOptions:
     frames_per_second: float | None = None
     max_influences: int = 8
     uv: str = "keep"
+    allow_outside: tuple[Path, ...] = ()
+    max_image_pixels: int = MAX_IMAGE_PIXELS
 
 
 SUPPORTED_EXTENSIONS = frozenset({
@@ -155,10 +163,10 @@ class Character:
         return tuple(token for mesh in self.meshes for token in mesh.blend_shape_names)
 
 
-def _load_document(path: Path) -> GltfDocument:
+def _load_document(path: Path, allow_outside: tuple[Path, ...] = ()) -> GltfDocument:
     from vrz_cli.io.gltf.meshopt import decode_meshopt_document
 
-    doc = read_gltf(path)
+    doc = read_gltf(path, allow_outside=allow_outside)
     source = doc.source
     asset = doc.json.get("asset")
     if not isinstance(asset, dict) or not isinstance(asset.get("version"), str) or not asset["version"].startswith("2."):
@@ -186,7 +194,7 @@ def read_character(path: str | os.PathLike, options: ReadOptions | None = None) 
 
 
 def _read_character(path: Path, options: ReadOptions) -> Character:
-    doc = _load_document(path)
+    doc = _load_document(path, tuple(options.allow_outside))
     source = doc.source
     nodes, parents, order = node_graph(doc)
     node_translations, node_rotations, node_scales = node_trs(doc, nodes)
@@ -315,7 +323,7 @@ def _read_character(path: Path, options: ReadOptions) -> Character:
         weighted[np.asarray(entry["joint_indices"])[np.asarray(entry["joint_weights"]) > 0.0]] = True
     naming = _naming(skeleton, joint_nodes, bone_of_node, vrm_version, options, weighted)
     character_skeleton = CharacterSkeleton(skeleton, rest_scales, bind, tuple(joint_nodes), naming, leaf_tips(skeleton))
-    image_table = ImageTable(doc)
+    image_table = ImageTable(doc, options.max_image_pixels)
     materials_by_index = read_materials(doc, used_materials, image_table)
     images = image_table.loaded()
 

@@ -15,6 +15,7 @@ from vrz_cli.core.mesh import MaterialData, TextureData
 from vrz_cli.errors import ParseError
 from vrz_cli.io.gltf.fields import json_array, json_index, json_numbers, json_object, unique_identifiers
 from vrz_cli.io.gltf.read import GltfDocument, decode_data_uri, json_pointer, read_external
+from vrz_cli.io.textures import MAX_IMAGE_FILE_BYTES
 
 logger = logging.getLogger(__name__)
 
@@ -29,13 +30,18 @@ _WRAP_MODES = {33071: "clamp", 33648: "mirror", 10497: "repeat"}
 
 @dataclass(frozen=True)
 class ImageData:
-    """One image to write into the asset: ``stem`` (file name without extension), bytes, MIME type."""
+    """One image to write into the asset: ``stem`` (file name without extension), bytes, MIME type.
+
+    ``where`` is the image's JSON pointer in the source file, for errors
+    found when the image is decoded later.
+    """
 
     stem: str
     data: bytes
     mime: str | None
     color_space: str
     file: str
+    where: str | None = None
 
 
 def _texture_info(doc: GltfDocument, info: Any, where: str, images: ImageTable, color_space: str) -> TextureData | None:
@@ -89,11 +95,14 @@ class ImageTable:
     Each image gets a unique file stem; PNG and JPEG keep their format, every
     other format (WebP …) is converted to PNG, so the asset path is known as
     soon as the bytes are (the format is sniffed from them, as
-    :func:`vrz_cli.io.textures.convert_for_usd` does).
+    :func:`vrz_cli.io.textures.convert_for_usd` does). With ``max_pixels`` an
+    image whose header declares more pixels is refused as it is loaded, so
+    nothing is written for a file that would fail at its textures.
     """
 
-    def __init__(self, doc: GltfDocument) -> None:
+    def __init__(self, doc: GltfDocument, max_pixels: int | None = None) -> None:
         self._doc = doc
+        self._max_pixels = max_pixels
         self._images = json_array(doc.json, "images", doc.source)
         self._loaded: dict[int, ImageData] = {}
         self._stems = unique_identifiers([self._stem_source(index) for index in range(len(self._images))], "image_")
@@ -113,14 +122,19 @@ class ImageTable:
 
     def use(self, index: int, color_space: str) -> str:
         """The asset path of image ``index``, loading it; any colour use makes it ``srgb``."""
-        from vrz_cli.io.textures import sniff_mime_type
+        from vrz_cli.io.textures import check_image_pixels, image_dimensions, sniff_mime_type
 
         if index not in self._loaded:
             data, mime = _image_bytes(self._doc, index)
+            size = image_dimensions(data)
+            if self._max_pixels is not None and size is not None:
+                check_image_pixels(*size, self._max_pixels, what=f"image {index}",
+                                   where=json_pointer(self._doc.source, "images", index))
             effective = sniff_mime_type(data) or mime
             extension = ".jpg" if effective == "image/jpeg" else ".png"
             stem = self._stems[index]
-            self._loaded[index] = ImageData(stem, data, mime, color_space, f"./{TEXTURES_FOLDER}/{stem}{extension}")
+            self._loaded[index] = ImageData(stem, data, mime, color_space, f"./{TEXTURES_FOLDER}/{stem}{extension}",
+                                            json_pointer(self._doc.source, "images", index))
         elif color_space == "srgb" and self._loaded[index].color_space != "srgb":
             self._loaded[index] = replace(self._loaded[index], color_space="srgb")
         return self._loaded[index].file
@@ -150,11 +164,7 @@ def _image_bytes(doc: GltfDocument, index: int) -> tuple[bytes, str | None]:
         raise ParseError("image has neither a uri nor a bufferView", where=where)
     if uri.startswith("data:"):
         return decode_data_uri(uri, where=f"{where}/uri"), mime
-    base_dir = doc.path.parent if doc.path is not None else None
-    try:
-        return read_external(uri, base_dir, where=f"{where}/uri"), mime
-    except ParseError as error:
-        raise ParseError(error.message.replace("external buffer", "external image"), where=f"{where}/uri") from None
+    return read_external(doc, uri, "image", where=f"{where}/uri", max_bytes=MAX_IMAGE_FILE_BYTES), mime
 
 
 def read_materials(doc: GltfDocument, used: set[int], images: ImageTable) -> dict[int, MaterialData]:

@@ -763,4 +763,5 @@ def decode_meshopt_document(doc: GltfDocument) -> GltfDocument:
         else:
             del document["extensionsRequired"]
     logger.debug("%s: decoded %d meshopt views, %d bytes, in %.3f s", doc.source, len(compressed), decoded_length, time.perf_counter() - started)
-    return GltfDocument(json=document, buffers=[*doc.buffers, b"".join(decoded_parts)], path=doc.path, source=doc.source)
+    return GltfDocument(json=document, buffers=[*doc.buffers, b"".join(decoded_parts)], path=doc.path, source=doc.source,
+                        base_dir=doc.base_dir, allow_outside=doc.allow_outside)

@@ -16,7 +16,7 @@ import numpy as np
 from vrz_cli.errors import BadDataError, ParseError
 from vrz_cli.io.gltf.fields import float_accessor, json_array, json_index, json_object
 from vrz_cli.io.gltf.quantization import check_quantized_attribute
-from vrz_cli.io.gltf.read import GltfDocument, json_pointer
+from vrz_cli.io.gltf.read import GltfDocument, json_pointer, pointer_token
 
 logger = logging.getLogger(__name__)
 
@@ -115,7 +115,7 @@ def read_primitive(doc: GltfDocument, mesh_index: int, primitive_index: int, pri
     if isinstance(primitive.get("extensions"), dict) and "KHR_draco_mesh_compression" in primitive["extensions"]:
         draco = _decode_draco(doc, primitive, where)
     for semantic, accessor_index in attributes.items():
-        accessor_index = json_index(accessor_index, len(accessors), "accessor", f"{where}/attributes/{semantic}")
+        accessor_index = json_index(accessor_index, len(accessors), "accessor", f"{where}/attributes/{pointer_token(semantic)}")
         check_quantized_attribute(semantic, _accessor_header(doc, accessor_index), where=json_pointer(source, "accessors", accessor_index))
 
     def attribute(semantic: str, components: int) -> np.ndarray:
@@ -174,7 +174,8 @@ def read_primitive(doc: GltfDocument, mesh_index: int, primitive_index: int, pri
     for target_index, target in enumerate(raw_targets):
         target = json_object(target, f"{where}/targets/{target_index}")
         for semantic, accessor_index in target.items():
-            accessor_index = json_index(accessor_index, len(accessors), "accessor", f"{where}/targets/{target_index}/{semantic}")
+            accessor_index = json_index(accessor_index, len(accessors), "accessor",
+                                        f"{where}/targets/{target_index}/{pointer_token(semantic)}")
             check_quantized_attribute(semantic, _accessor_header(doc, accessor_index), morph_target=True,
                                       where=json_pointer(source, "accessors", accessor_index))
 

@@ -29,7 +29,7 @@ import logging
 import os
 import struct
 import urllib.parse
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -37,6 +37,7 @@ from typing import Any
 import numpy as np
 
 from vrz_cli.errors import ParseError, UsageError
+from vrz_cli.io.inputs import contained_path, read_regular_file
 
 logger = logging.getLogger(__name__)
 
@@ -46,6 +47,7 @@ __all__ = [
     "accessor_array",
     "document_from_bytes",
     "json_pointer",
+    "pointer_token",
     "read_glb",
     "read_gltf",
 ]
@@ -56,6 +58,9 @@ GLB_HEADER_BYTES = 12
 CHUNK_HEADER_BYTES = 8
 CHUNK_TYPE_JSON = 0x4E4F534A
 CHUNK_TYPE_BIN = 0x004E4942
+
+# Largest .glb/.gltf file read: a GLB's length field is 32 bits.
+MAX_GLTF_BYTES = (1 << 32) - 1
 
 # Largest accessor decoded without a buffer view (all zeros plus sparse values).
 MAX_UNBACKED_ACCESSOR_BYTES = 1 << 30
@@ -95,21 +100,39 @@ class GltfDocument:
 
     ``buffers[i]`` is ``None`` for a buffer that carries no data of its own
     (an ``EXT_meshopt_compression`` fallback buffer). ``source`` is the name
-    used in error locations.
+    used in error locations. External files (buffers, images) are resolved
+    against ``base_dir`` and must lie inside it or inside one of the
+    ``allow_outside`` folders (see :func:`read_external`).
     """
 
     json: dict[str, Any]
     buffers: list[bytes | None] = field(default_factory=list)
     path: Path | None = None
     source: str = "<bytes>"
+    base_dir: Path | None = None
+    allow_outside: tuple[Path, ...] = ()
 
     def accessor(self, index: int, *, raw: bool = False) -> np.ndarray:
         return accessor_array(self, index, raw=raw)
 
 
+def _printable(text: str) -> str:
+    # Keys come from the file: a control character (a bone named "tail\n\0")
+    # would break the one-line error, so it is shown as its escape.
+    if text.isprintable():
+        return text
+    return "".join(character if character.isprintable() else character.encode("unicode_escape").decode("ascii")
+                   for character in text)
+
+
+def pointer_token(part: object) -> str:
+    """One JSON-pointer reference token: ``~`` and ``/`` escaped (RFC 6901), control characters as escapes."""
+    return _printable(str(part).replace("~", "~0").replace("/", "~1"))
+
+
 def json_pointer(source: str, *parts: object) -> str:
-    escaped = [str(part).replace("~", "~0").replace("/", "~1") for part in parts]
-    return f"{source}#/" + "/".join(escaped)
+    """``<source>#/a/b``: the JSON pointer to ``parts`` in ``source``, printable on one line."""
+    return f"{_printable(str(source))}#/" + "/".join(pointer_token(part) for part in parts)
 
 
 def read_glb(data: bytes, *, source: str = "<bytes>") -> tuple[dict[str, Any], bytes | None]:
@@ -178,22 +201,23 @@ def _parse_json_bytes(raw: bytes, *, where: str) -> dict[str, Any]:
     return document
 
 
-def read_gltf(path: str | os.PathLike) -> GltfDocument:
-    """Read a ``.glb`` or ``.gltf`` file with all its buffers (GLB BIN, data URIs, files beside it)."""
+def read_gltf(path: str | os.PathLike, *, allow_outside: Iterable[str | os.PathLike] = ()) -> GltfDocument:
+    """Read a ``.glb`` or ``.gltf`` file with all its buffers (GLB BIN, data URIs, files beside it).
+
+    Only a regular file is read (a FIFO or device is refused without
+    blocking), at most :data:`MAX_GLTF_BYTES`. Buffer and image URIs must
+    stay inside the file's folder or one of the ``allow_outside`` folders.
+    """
     path = Path(path)
-    try:
-        data = path.read_bytes()
-    except FileNotFoundError:
-        raise UsageError(f"glTF file not found: {str(path)!r}", where=path) from None
-    except OSError as error:
-        raise ParseError(f"cannot read glTF file: {error.strerror}", where=path) from None
-    document = document_from_bytes(data, source=str(path), base_dir=path.parent)
+    data = read_regular_file(path, what="glTF file", max_bytes=MAX_GLTF_BYTES, error=UsageError)
+    document = document_from_bytes(data, source=str(path), base_dir=path.parent, allow_outside=allow_outside)
     document.path = path
     return document
 
 
-def document_from_bytes(data: bytes, *, source: str = "<bytes>", base_dir: str | os.PathLike | None = None) -> GltfDocument:
-    """Parse GLB or glTF JSON bytes; external buffers are resolved against ``base_dir``."""
+def document_from_bytes(data: bytes, *, source: str = "<bytes>", base_dir: str | os.PathLike | None = None,
+                        allow_outside: Iterable[str | os.PathLike] = ()) -> GltfDocument:
+    """Parse GLB or glTF JSON bytes; external buffers are resolved against ``base_dir`` (see :func:`read_external`)."""
     data = bytes(data)
     if data[:4] == GLB_MAGIC:
         document, binary = read_glb(data, source=source)
@@ -201,11 +225,14 @@ def document_from_bytes(data: bytes, *, source: str = "<bytes>", base_dir: str |
     else:
         document, binary = _parse_json_bytes(data, where=source), None
         is_glb = False
-    buffers = _load_buffers(document, binary, is_glb=is_glb, source=source, base_dir=None if base_dir is None else Path(base_dir))
-    return GltfDocument(json=document, buffers=buffers, source=source)
+    doc = GltfDocument(json=document, source=source, base_dir=None if base_dir is None else Path(base_dir),
+                       allow_outside=tuple(Path(folder) for folder in allow_outside))
+    doc.buffers = _load_buffers(doc, binary, is_glb=is_glb)
+    return doc
 
 
-def _load_buffers(document: dict[str, Any], binary: bytes | None, *, is_glb: bool, source: str, base_dir: Path | None) -> list[bytes | None]:
+def _load_buffers(doc: GltfDocument, binary: bytes | None, *, is_glb: bool) -> list[bytes | None]:
+    document, source = doc.json, doc.source
     buffer_list = document.get("buffers", [])
     if not isinstance(buffer_list, list):
         raise ParseError(f"'buffers' must be an array, got {type(buffer_list).__name__}", where=json_pointer(source, "buffers"))
@@ -230,7 +257,14 @@ def _load_buffers(document: dict[str, Any], binary: bytes | None, *, is_glb: boo
         elif uri.startswith("data:"):
             content = decode_data_uri(uri, where=json_pointer(source, "buffers", index, "uri"))
         else:
-            content = read_external(uri, base_dir, where=where)
+            # One byte beyond byteLength tells a longer file from an exact one
+            # without reading an unbounded file.
+            content = read_external(doc, uri, "buffer", where=where, max_bytes=byte_length + 1, truncate=True,
+                                    uri_where=json_pointer(source, "buffers", index, "uri"))
+            if len(content) > byte_length:
+                logger.warning("%s: the file of buffer %d is longer than its byteLength %d; the rest is ignored",
+                               where, index, byte_length)
+                content = content[:byte_length]
         if len(content) < byte_length:
             raise ParseError(
                 f"buffer {index} holds {len(content)} bytes but declares byteLength {byte_length}",
@@ -252,17 +286,31 @@ def decode_data_uri(uri: str, *, where: str) -> bytes:
     return urllib.parse.unquote_to_bytes(payload)
 
 
-def read_external(uri: str, base_dir: Path | None, *, where: str) -> bytes:
+def read_external(doc: GltfDocument, uri: str, kind: str, *, where: str, max_bytes: int, truncate: bool = False,
+                  uri_where: str | None = None) -> bytes:
+    """The bytes of the file that the relative ``uri`` of a ``kind`` (``"buffer"``, ``"image"``) names.
+
+    The URI is percent-decoded and resolved against ``doc.base_dir``; its real
+    path must stay inside that folder or one of ``doc.allow_outside``
+    (absolute paths, ``..`` out of it and symbolic links out of it are
+    refused). Only a regular file is read, of at most ``max_bytes`` bytes
+    (with ``truncate``: its first ``max_bytes`` bytes, the caller decides
+    what a longer file means). Remote URIs are not fetched.
+    Every fault is a :class:`ParseError` / :class:`BadDataError` at ``where``;
+    a URI that leaves the allowed folders at ``uri_where`` (default ``where``).
+    """
     scheme = urllib.parse.urlsplit(uri).scheme
     if len(scheme) > 1:
-        raise ParseError(f"buffer uri {uri!r} is not a relative file reference; remote buffers are not fetched", where=where)
-    if base_dir is None:
-        raise ParseError(f"external buffer {uri!r} cannot be resolved for in-memory data (no base folder)", where=where)
-    location = base_dir / urllib.parse.unquote(uri)
+        raise ParseError(f"{kind} uri {uri!r} is not a relative file reference; remote {kind}s are not fetched", where=where)
+    if doc.base_dir is None:
+        raise ParseError(f"external {kind} {uri!r} cannot be resolved for in-memory data (no base folder)", where=where)
+    location = contained_path(urllib.parse.unquote(uri), doc.base_dir, allow_outside=doc.allow_outside,
+                              what=f"{kind} uri", where=uri_where or where, shown=uri)
     try:
-        return location.read_bytes()
-    except OSError as error:
-        raise ParseError(f"external buffer {uri!r} cannot be read at {str(location)!r}: {error.strerror}", where=where) from None
+        return read_regular_file(location, what=f"external {kind} {uri!r}", max_bytes=max_bytes, where=where,
+                                 error=ParseError, missing_error=ParseError, truncate=truncate)
+    except UsageError as error:  # permission denied on a referenced file is the file's fault, not the call's
+        raise ParseError(error.message, where=where) from None
 
 
 def _int_field(obj: Mapping[str, Any], key: str, *, where: str, default: int | None = None, minimum: int = 0) -> int:

@@ -14,11 +14,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from vrz_cli.core import quat
-from vrz_cli.core.skeleton import Skeleton, depth_levels, trs_matrices
+from vrz_cli.core.skeleton import Skeleton, decompose_matrices, depth_levels, trs_matrices
 from vrz_cli.errors import BadDataError, ParseError
 from vrz_cli.io.gltf.fields import float_accessor, json_array, json_index, json_numbers, json_object
 from vrz_cli.io.gltf.read import GltfDocument, json_pointer
-from vrz_cli.usd.skel import decompose_matrices
 
 logger = logging.getLogger(__name__)
 

@@ -8,7 +8,13 @@ JSON report; :func:`validate_gltf` turns that into a :class:`ValidatorReport`.
 The npm package is found through, in order: the ``VRZ_NODE_MODULES``
 environment variable (a ``node_modules`` folder), a ``node_modules`` folder in
 the current directory or one of its parents, and one beside the vrz package
-or its parents (the repository's ``npm install``).
+or its parents (the repository's ``npm install``). Node is ``VRZ_NODE`` or
+``node`` on ``PATH``.
+
+Writers that check their own GLBs ask :func:`should_validate`: a missing
+validator is then one warning per process unless the caller demands the
+check (``validate=True``), which makes it an error raised before anything is
+written.
 """
 
 from __future__ import annotations
@@ -18,11 +24,13 @@ import logging
 import os
 import shutil
 import subprocess
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from vrz_cli.errors import ExternalToolError, ValidationError
+from vrz_cli.io.inputs import read_regular_file
 
 logger = logging.getLogger(__name__)
 
@@ -31,7 +39,9 @@ __all__ = [
     "ValidatorReport",
     "ValidatorUnavailableError",
     "find_validator_package",
+    "should_validate",
     "validate_gltf",
+    "validator_unavailable",
 ]
 
 PACKAGE_NAME = "gltf-validator"
@@ -135,10 +145,50 @@ def find_validator_package() -> Path:
 
 
 def _node_executable() -> str:
-    node = os.environ.get("VRZ_NODE") or shutil.which("node")
+    configured = os.environ.get("VRZ_NODE")
+    if configured:
+        if not (os.path.isfile(configured) and os.access(configured, os.X_OK)):
+            raise ValidatorUnavailableError(f"VRZ_NODE={configured!r} is not an executable file; point it at Node 18 or newer")
+        return configured
+    node = shutil.which("node")
     if not node:
         raise ValidatorUnavailableError("Node.js (`node`) is not on PATH; install Node 18 or newer (Debian: apt-get install nodejs)")
     return node
+
+
+def validator_unavailable() -> ValidatorUnavailableError | None:
+    """Why the validator cannot run here (the npm package or Node is missing), or None when it can."""
+    try:
+        find_validator_package()
+        _node_executable()
+    except ValidatorUnavailableError as error:
+        return error
+    return None
+
+
+_warned_unavailable = False
+
+
+def should_validate(validate: bool | None) -> bool:
+    """Whether a writer runs the validator on its output, for its ``validate`` option.
+
+    ``False``: never. ``True``: always; raises :class:`ValidatorUnavailableError`
+    when Node or the npm package is missing, so the caller can refuse before
+    writing. ``None``: when installed; otherwise False, with one warning per
+    process (a batch or the demo writing many files warns once).
+    """
+    global _warned_unavailable
+    if validate is False:
+        return False
+    problem = validator_unavailable()
+    if problem is None:
+        return True
+    if validate:
+        raise problem
+    if not _warned_unavailable:
+        _warned_unavailable = True
+        logger.warning("GLB files are written without the Khronos glTF-Validator check: %s", problem.message)
+    return False
 
 
 def validate_gltf(
@@ -147,12 +197,18 @@ def validate_gltf(
     name: str | None = None,
     base_dir: str | os.PathLike | None = None,
     timeout_seconds: float = DEFAULT_TIMEOUT_SECONDS,
+    allow_outside: Iterable[str | os.PathLike] = (),
 ) -> ValidatorReport:
     """Validate a ``.glb``/``.gltf`` file or GLB/glTF bytes with the Khronos glTF-Validator.
 
     External resources (buffers, images) are read relative to the file, or
-    to ``base_dir`` for bytes. All issues are reported (no ``maxIssues``
-    limit). ``name`` is the asset name in the report (the file name by default).
+    to ``base_dir`` for bytes, by the same rule as the reader
+    (:func:`vrz_cli.io.inputs.contained_path`): only regular files whose real
+    path lies inside that folder or one of the ``allow_outside`` folders; any
+    other URI is an ``IO_ERROR`` in the report. The file itself must be a
+    regular file (a FIFO or device is refused without blocking). All issues
+    are reported (no ``maxIssues`` limit). ``name`` is the asset name in the
+    report (the file name by default).
 
     Raises :class:`ValidatorUnavailableError` when Node or the npm package is
     missing, :class:`~vrz_cli.errors.ExternalToolError` when the validator
@@ -173,11 +229,17 @@ def validate_gltf(
         command.append("-")
     else:
         path = Path(path_or_bytes)
-        if not path.is_file():
-            raise ValidationError(f"glTF file not found: {str(path)!r}", where=path)
+        from vrz_cli.io.gltf.read import MAX_GLTF_BYTES
+
+        # Read here and handed over on stdin: a FIFO or device is refused at
+        # once instead of blocking Node's readFile.
+        stdin_bytes = read_regular_file(path, what="glTF file", max_bytes=MAX_GLTF_BYTES, error=ValidationError,
+                                        missing_error=ValidationError)
         report_name = name or path.name
         resource_dir = Path(base_dir) if base_dir is not None else path.resolve().parent
-        command += ["--uri", report_name, "--base-dir", str(resource_dir), str(path)]
+        command += ["--uri", report_name, "--base-dir", str(resource_dir), "-"]
+    for folder in allow_outside:
+        command += ["--allow-outside", str(Path(folder).resolve())]
     logger.debug("running %s", command)
     try:
         completed = subprocess.run(command, input=stdin_bytes, capture_output=True, timeout=timeout_seconds, check=False)

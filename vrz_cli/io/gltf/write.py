@@ -201,6 +201,8 @@ class GltfBuilder:
         min_max: bool | None = None,
         component_type: int | None = None,
         name: str | None = None,
+        sparse: bool = False,
+        base: np.ndarray | None = None,
     ) -> int:
         """Store ``values`` in a new buffer view and describe them by an accessor.
 
@@ -218,46 +220,27 @@ class GltfBuilder:
         ``min``/``max`` only where glTF requires them (POSITION attributes and
         morph targets, animation sampler inputs), ``True`` always, ``False``
         never (for deliberately incomplete test files).
-        """
-        accessor_type, stored = self._prepare_values(values, kind=kind, target=target, component_type=component_type, normalized=normalized)
-        payload, byte_stride = _encode_elements(stored, accessor_type, vertex_attribute=target == ARRAY_BUFFER)
-        view = self.add_buffer_view(payload, target=target, byte_stride=byte_stride)
-        accessor: dict[str, Any] = {
-            "bufferView": view,
-            "componentType": _DTYPE_COMPONENT[stored.dtype.newbyteorder("=")],
-            "count": int(stored.shape[0]),
-            "type": accessor_type,
-        }
-        if normalized:
-            accessor["normalized"] = True
-        if name is not None:
-            accessor["name"] = name
-        return self._append_accessor(accessor, _bounds(stored, accessor_type), min_max)
 
-    def add_sparse_accessor(
-        self,
-        values: np.ndarray,
-        *,
-        base: np.ndarray | None = None,
-        kind: str | None = None,
-        target: int | None = None,
-        normalized: bool = False,
-        min_max: bool | None = None,
-        component_type: int | None = None,
-        name: str | None = None,
-    ) -> int:
-        """Store ``values`` as a sparse accessor: only the elements that differ from ``base``.
-
-        ``base`` (same shape) is written as a dense buffer view; without it the
-        base is all zeros and takes no space, which suits morph-target deltas.
-        The builder finds the differing elements itself.
+        ``sparse=True`` stores only the elements that differ from ``base``
+        (same shape), which is written as a dense buffer view; without a
+        ``base`` the base is all zeros and takes no space, which suits
+        morph-target deltas. The builder finds the differing elements itself.
         """
+        if base is not None and not sparse:
+            raise UsageError("base is only used by sparse accessors (sparse=True)")
         accessor_type, stored = self._prepare_values(values, kind=kind, target=target, component_type=component_type, normalized=normalized)
-        accessor: dict[str, Any] = {
-            "componentType": _DTYPE_COMPONENT[stored.dtype.newbyteorder("=")],
-            "count": int(stored.shape[0]),
-            "type": accessor_type,
-        }
+        if sparse:
+            accessor = self._sparse_fields(stored, accessor_type, base, target=target, normalized=normalized)
+        else:
+            payload, byte_stride = _encode_elements(stored, accessor_type, vertex_attribute=target == ARRAY_BUFFER)
+            view = self.add_buffer_view(payload, target=target, byte_stride=byte_stride)
+            accessor = {"bufferView": view, **_accessor_fields(stored, accessor_type)}
+        return self._append_accessor(accessor, stored, accessor_type, normalized=normalized, name=name, min_max=min_max)
+
+    def _sparse_fields(self, stored: np.ndarray, accessor_type: str, base: np.ndarray | None, *, target: int | None,
+                       normalized: bool) -> dict[str, Any]:
+        """The fields of a sparse accessor of ``stored`` over ``base`` (zeros when None), its buffer views added."""
+        accessor = _accessor_fields(stored, accessor_type)
         if base is not None:
             base_type, stored_base = self._prepare_values(
                 base, kind=accessor_type, target=target, component_type=accessor["componentType"], normalized=normalized
@@ -279,15 +262,17 @@ class GltfBuilder:
                 "indices": {"bufferView": self.add_buffer_view(index_bytes), "componentType": index_type},
                 "values": {"bufferView": self.add_buffer_view(value_bytes)},
             }
+        return accessor
+
+    def _append_accessor(self, accessor: dict[str, Any], stored: np.ndarray, accessor_type: str, *, normalized: bool,
+                         name: str | None, min_max: bool | None) -> int:
+        """Add the optional fields to ``accessor``, store it with the bounds of ``stored``; its index."""
         if normalized:
             accessor["normalized"] = True
         if name is not None:
             accessor["name"] = name
-        return self._append_accessor(accessor, _bounds(stored, accessor_type), min_max)
-
-    def _append_accessor(self, accessor: dict[str, Any], bounds: tuple[list[float], list[float]] | None, min_max: bool | None) -> int:
         self._arrays["accessors"].append(accessor)
-        self._accessor_bounds.append(bounds)
+        self._accessor_bounds.append(_bounds(stored, accessor_type))
         self._accessor_bounds_mode.append(min_max)
         return len(self._arrays["accessors"]) - 1
 
@@ -701,6 +686,11 @@ def _cast_values(values: np.ndarray, dtype: np.dtype) -> np.ndarray:
     if low < limits.min or high > limits.max:
         raise BadDataError(f"values from {low!r} to {high!r} do not fit componentType {dtype.name!r}")
     return np.ascontiguousarray(values.astype(dtype))
+
+
+def _accessor_fields(stored: np.ndarray, accessor_type: str) -> dict[str, Any]:
+    """``componentType``, ``count`` and ``type`` of an accessor for values cast by ``_prepare_values``."""
+    return {"componentType": _DTYPE_COMPONENT[stored.dtype.newbyteorder("=")], "count": int(stored.shape[0]), "type": accessor_type}
 
 
 def _bounds(stored: np.ndarray, accessor_type: str) -> tuple[list[float], list[float]]:

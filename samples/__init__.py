@@ -1,0 +1,1 @@
+"""The samples ``vrz demo`` runs on, shipped as package data (``vrz_cli.samples``); attribution in SOURCES.md."""
