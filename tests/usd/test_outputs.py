@@ -449,7 +449,8 @@ def test_two_writers_started_together(tmp_path):
     codes = sorted(code for code, _ in outcomes)
     assert codes == [0, 2], outcomes
     refused = next(stderr for code, stderr in outcomes if code == 2)
-    assert "is being written by process" in refused or "output exists" in refused
+    # "by process N", or "by another process" when the holder has not yet written its pid.
+    assert "is being written by" in refused or "output exists" in refused
     assert len(refused.strip().splitlines()) == 1
     assert Asset.open(target).stage.GetDefaultPrim().GetName() == "Rig"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["rig"]

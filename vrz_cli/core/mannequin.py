@@ -27,6 +27,10 @@ quaternions are x, y, z, w (w last, :mod:`vrz_cli.core.quat`). The shape depends
 the joints' rest *positions* only, never on how their local frames are
 rotated, so two skeletons with equal rest positions get equal meshes.
 
+The module is about 830 lines, above the ~800 guideline, because the capsule
+geometry, the strips, the seam copies and the per-mode UV charts all index
+the same ring tables; the chart packing itself lives in :mod:`vrz_cli.core.uv`.
+
 A bone is the segment from a joint to one of its children, or to an end site
 (a *tip*); the piece for a joint spans to each of its children, as H-Anim
 attaches a segment to a joint. A joint with several children (hips, chest)
