@@ -15,6 +15,7 @@ stage, then those of phase 1 over another one. Register a new rule with
 
 from __future__ import annotations
 
+import abc
 from dataclasses import dataclass, field
 from typing import Iterator
 
@@ -58,28 +59,31 @@ class CheckContext:
         return self.asset.stage
 
 
-class StageRule:
+class StageRule(abc.ABC):
     """A check of the asset as a whole."""
 
     name = ""
     applies_to = "the asset"
 
+    @abc.abstractmethod
     def check(self, context: CheckContext) -> Iterator[RawFinding]:
-        raise NotImplementedError
+        """The findings of this rule on the whole asset."""
 
 
-class PrimRule:
+class PrimRule(abc.ABC):
     """A check of each prim :meth:`applies` to; ``phase`` 0 rules run over the stage before phase 1 rules."""
 
     name = ""
     applies_to = ""
     phase = 1
 
+    @abc.abstractmethod
     def applies(self, prim) -> bool:
-        raise NotImplementedError
+        """Whether this rule checks ``prim``."""
 
+    @abc.abstractmethod
     def check(self, prim, context: CheckContext) -> Iterator[RawFinding]:
-        raise NotImplementedError
+        """The findings of this rule on one prim it applies to."""
 
 
 # -- stage rules -------------------------------------------------------------------
