@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from conftest import BVH_DIR
-from support.graph_assets import WALKS, cut_bvh, loaded, run, single_error_line, walk_assets, walk_graph  # noqa: F401 (fixtures)
+from support.cli_tools import run, single_error_line
+from support.graph_assets import WALKS, cut_bvh, loaded, walk_assets, walk_graph  # noqa: F401 (fixtures)
 from vrz_cli import graph as mg
 from vrz_cli.build_graph import BuildGraphOptions, build_graph
 from vrz_cli.core import motion, quat

@@ -9,31 +9,20 @@ from click.testing import CliRunner
 
 from conftest import BVH_DIR
 from support.tools import require_tool
+from support.cli_tools import run, single_error_line
 from vrz_cli.cli import cli
-
-
-def run(*args):
-    return CliRunner().invoke(cli, list(args))
-
-
-def _single_error_line(result, command):
-    lines = result.stderr.strip().splitlines()
-    assert len(lines) == 1, result.stderr
-    assert lines[0].startswith(f"vrz {command}: error: ")
-    assert "Traceback" not in result.stderr
-    return lines[0]
 
 
 def test_missing_path_is_usage_error(tmp_path):
     result = run("import-bvh", str(tmp_path / "nope.bvh"), "-o", str(tmp_path / "out"))
     assert result.exit_code == 2
-    _single_error_line(result, "import-bvh")
+    single_error_line(result, "import-bvh")
 
 
 def test_bad_option_value_is_usage_error(tmp_path):
     result = run("import-bvh", str(BVH_DIR / "35_17.bvh"), "-o", str(tmp_path), "--units", "furlong")
     assert result.exit_code == 2
-    _single_error_line(result, "import-bvh")
+    single_error_line(result, "import-bvh")
 
 
 def test_bad_bvh_names_file_and_line(tmp_path):
@@ -41,7 +30,7 @@ def test_bad_bvh_names_file_and_line(tmp_path):
     bad.write_text("HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 zero\n}\n")
     result = run("import-bvh", str(bad), "-o", str(tmp_path / "out"))
     assert result.exit_code == 1
-    line = _single_error_line(result, "import-bvh")
+    line = single_error_line(result, "import-bvh")
     assert line.endswith(f"({bad}:4)")
     assert not (tmp_path / "out" / "bad").exists()
 
@@ -59,7 +48,7 @@ def test_non_usd_file_for_info(tmp_path):
     junk.write_text("not usd at all")
     result = run("info", str(junk))
     assert result.exit_code == 1
-    line = _single_error_line(result, "info")
+    line = single_error_line(result, "info")
     assert str(junk) in line
 
 
@@ -67,7 +56,7 @@ def test_export_unknown_clip_is_usage_error(tmp_path):
     assert run("import-bvh", str(BVH_DIR / "35_17.bvh"), "-o", str(tmp_path), "--skin", "none").exit_code == 0
     result = run("export-bvh", str(tmp_path / "35_17"), "--clip", "nope", "-o", str(tmp_path / "x.bvh"))
     assert result.exit_code == 2
-    assert "clip_35_17" in _single_error_line(result, "export-bvh")
+    assert "clip_35_17" in single_error_line(result, "export-bvh")
     assert not (tmp_path / "x.bvh").exists()
 
 
@@ -154,7 +143,7 @@ def test_internal_error_has_its_own_exit_code(tmp_path, monkeypatch):
     monkeypatch.setattr(export_bvh_module, "export_bvh", broken)
     result = run("export-bvh", str(tmp_path / "35_17"), "-o", str(tmp_path / "x.bvh"))
     assert result.exit_code == 3
-    line = _single_error_line(result, "export-bvh")
+    line = single_error_line(result, "export-bvh", internal=True)
     assert "internal error: ZeroDivisionError" in line and line.endswith("(rerun with --debug)")
 
 
@@ -174,7 +163,7 @@ def test_output_exists_is_usage_error_naming_the_flag(tmp_path):
                  ("retarget", str(tmp_path / "35_17"), "--to", str(tmp_path / "ref"), "-o", str(tmp_path / "taken"))):
         result = run(*args)
         assert result.exit_code == 2, result.stderr
-        assert "(use --force to replace it)" in _single_error_line(result, " ".join(args[:2]) if args[0] == "hanim" else args[0])
+        assert "(use --force to replace it)" in single_error_line(result, " ".join(args[:2]) if args[0] == "hanim" else args[0])
 
 
 def test_library_parameter_names_become_flags(tmp_path):
@@ -200,7 +189,7 @@ def test_permission_denied_is_usage_error(tmp_path, monkeypatch):
     assert run("import-bvh", str(BVH_DIR / "35_17.bvh"), "-o", str(tmp_path), "--skin", "none").exit_code == 0
     result = run("export-bvh", str(tmp_path / "35_17"), "-o", str(tmp_path / "x.bvh"))
     assert result.exit_code == 2
-    assert "permission denied" in _single_error_line(result, "export-bvh")
+    assert "permission denied" in single_error_line(result, "export-bvh")
 
 
 def _commands(group=None, prefix=()):
@@ -350,7 +339,7 @@ def test_demo_replaces_only_its_own_output(tmp_path):
     (mine / "thesis.txt").write_text("years of work")
     result = run("demo", "-o", str(mine))
     assert result.exit_code == 2
-    assert "not written by vrz demo" in _single_error_line(result, "demo")
+    assert "not written by vrz demo" in single_error_line(result, "demo")
     assert sorted(p.name for p in mine.iterdir()) == ["thesis.txt"]
     (tmp_path / "file").write_text("x")
     assert run("demo", "-o", str(tmp_path / "file")).exit_code == 2

@@ -15,11 +15,11 @@ import shutil
 from pathlib import Path
 
 import pytest
-from click.testing import CliRunner
 
 from conftest import BVH_DIR
 from support import hostile
 from vrz_cli.build_graph import BuildGraphOptions, build_graph
+from support.cli_tools import run
 from vrz_cli.cli import cli
 from vrz_cli.hanim_skeleton import HanimSkeletonOptions, hanim_skeleton
 from vrz_cli.import_bvh import ImportBvhOptions, import_bvh
@@ -81,10 +81,6 @@ class World:
 @pytest.fixture(scope="module")
 def world(tmp_path_factory) -> World:
     return World(tmp_path_factory.mktemp("world"))
-
-
-def run(*args):
-    return CliRunner().invoke(cli, [str(arg) for arg in args])
 
 
 # (case, subcommand, arguments from the world, expected exit code)

@@ -10,7 +10,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from support.graph_assets import run, walk_assets, walk_graph  # noqa: F401 (fixtures)
+from support.cli_tools import run
+from support.graph_assets import walk_assets, walk_graph  # noqa: F401 (fixtures)
 from support.png_tools import png_pixels
 from vrz_cli.errors import UsageError
 from vrz_cli.graph_eval import GraphEvalOptions, colour_map, graph_eval

@@ -14,14 +14,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from click.testing import CliRunner
 
 from vrz_cli.speech import face
 from vrz_cli.speech import tts
 from vrz_cli.speech import espeak as tts_espeak
 from vrz_cli.speech import festival as tts_festival
 from vrz_cli.speech import visemes
-from vrz_cli.cli import cli
+from support.cli_tools import run, single_error_line
 from vrz_cli.speech.coarticulation import CoarticulationOptions
 from vrz_cli.errors import UsageError
 from vrz_cli.import_bvh import ImportBvhOptions, import_bvh
@@ -32,18 +31,6 @@ REPO = Path(__file__).resolve().parent.parent
 WALK_BVH = REPO / "samples" / "bvh" / "walk_35_01.bvh"
 BILABIAL_TEXT = "Bob made a big map of Memphis, maybe by the pub. Pam's puppy bumped a blimp."
 RAMP = CoarticulationOptions().ramp_seconds
-
-
-def run(*args):
-    return CliRunner().invoke(cli, [str(arg) for arg in args])
-
-
-def single_error_line(result) -> str:
-    lines = result.stderr.strip().splitlines()
-    assert len(lines) == 1, result.stderr
-    assert lines[0].startswith("vrz speech-sync: error: "), lines[0]
-    assert "Traceback" not in result.stderr
-    return lines[0]
 
 
 # ----------------------------------------------------------------------------- reading back
@@ -416,7 +403,7 @@ def test_emotion_shows_on_expression_meshes_and_defaults_are_kept(reference_asse
     make_arkit_face(source, reference_asset, shapes=("Angry", "Sad", "Surprised"), default_weights=(0.0, 0.0, 0.25))
     refused = run("speech-sync", source, "--text", "Oh no.", "--emotion", "sad", "-o", tmp_path / "a")
     assert refused.exit_code == 1
-    assert "Head has 3 blend shapes (Angry, Sad, Surprised), none a viseme target" in single_error_line(refused)
+    assert "Head has 3 blend shapes (Angry, Sad, Surprised), none a viseme target" in single_error_line(refused, "speech-sync")
     output = tmp_path / "robot_sad"
     result = run("speech-sync", source, "--text", "Oh no, I am so sad today.", "--emotion", "sad", "--add-face",
                  "-o", output)
@@ -432,7 +419,7 @@ def test_missing_viseme_targets_are_named(walk_asset, tmp_path):
     output = tmp_path / "mute"
     result = run("speech-sync", walk_asset, "--text", "Hello.", "-o", output)
     assert result.exit_code == 1
-    line = single_error_line(result)
+    line = single_error_line(result, "speech-sync")
     assert "Mannequin has no blend shapes" in line
     assert "missing visemes: PP FF TH DD kk CH SS nn RR aa E ih oh ou" in line and "--add-face" in line
     assert not output.exists()
@@ -525,7 +512,7 @@ def test_bad_text_is_one_clear_error_line(reference_asset, tmp_path, text, code,
     output = tmp_path / "out"
     result = run("speech-sync", reference_asset, "--text", text, "--add-face", "-o", output)
     assert result.exit_code == code
-    assert message in single_error_line(result)
+    assert message in single_error_line(result, "speech-sync")
     assert not output.exists()
 
 
@@ -541,20 +528,20 @@ def test_festival_reports_characters_it_cannot_read(reference_asset, tmp_path):
     result = run("speech-sync", reference_asset, "--text", "Grüße aus Köln, 東京.", "--engine", "festival", "--add-face",
                  "-o", tmp_path / "out")
     assert result.exit_code == 2
-    assert "U+6771" in single_error_line(result)
+    assert "U+6771" in single_error_line(result, "speech-sync")
 
 
 def test_text_options_and_files(reference_asset, tmp_path):
     both = run("speech-sync", reference_asset, "--text", "Hi.", "--text-file", __file__, "-o", tmp_path / "a")
-    assert both.exit_code == 2 and "--text-file" in single_error_line(both)
+    assert both.exit_code == 2 and "--text-file" in single_error_line(both, "speech-sync")
     neither = run("speech-sync", reference_asset, "-o", tmp_path / "a")
     assert neither.exit_code == 2
-    single_error_line(neither)
+    single_error_line(neither, "speech-sync")
     latin1 = tmp_path / "latin1.txt"
     latin1.write_bytes("Caf\xe9 au lait.".encode("latin-1"))
     bad = run("speech-sync", reference_asset, "--text-file", latin1, "--add-face", "-o", tmp_path / "a")
     assert bad.exit_code == 1
-    assert "not UTF-8" in single_error_line(bad) and str(latin1) in bad.stderr
+    assert "not UTF-8" in single_error_line(bad, "speech-sync") and str(latin1) in bad.stderr
     good = tmp_path / "words.txt"
     good.write_text("\ufeffHello from a file.\n", encoding="utf-8")
     fine = run("speech-sync", reference_asset, "--text-file", good, "--add-face", "-o", tmp_path / "b")
@@ -568,7 +555,7 @@ def test_missing_espeak_names_the_install_command(reference_asset, tmp_path, mon
     monkeypatch.setattr(tts_espeak, "DEFAULT_LIBRARY", "libespeak-ng-missing.so.9")
     result = run("speech-sync", reference_asset, "--text", "Hello.", "--add-face", "-o", tmp_path / "out")
     assert result.exit_code == 1
-    assert "apt-get install espeak-ng libespeak-ng1" in single_error_line(result)
+    assert "apt-get install espeak-ng libespeak-ng1" in single_error_line(result, "speech-sync")
     assert not (tmp_path / "out").exists()
 
 
@@ -578,7 +565,7 @@ def test_missing_festival_names_the_install_command(reference_asset, tmp_path, m
     result = run("speech-sync", reference_asset, "--text", "Hello.", "--engine", "festival", "--add-face",
                  "-o", tmp_path / "out")
     assert result.exit_code == 1
-    assert "apt-get install festival festvox-kallpc16k" in single_error_line(result)
+    assert "apt-get install festival festvox-kallpc16k" in single_error_line(result, "speech-sync")
     assert not (tmp_path / "out").exists()
 
 
@@ -587,16 +574,16 @@ def test_corrupt_or_mismatched_recordings(reference_asset, recording, tmp_path):
     broken.write_bytes(b"RIFF\x10\x00\x00\x00WAVEjunk\xff\xff\xff\xff")
     result = run("speech-sync", reference_asset, "--audio", broken, "--text", "Hello.", "--add-face", "-o", tmp_path / "a")
     assert result.exit_code == 1
-    assert str(broken) in single_error_line(result)
+    assert str(broken) in single_error_line(result, "speech-sync")
     _, take = recording
     result = run("speech-sync", reference_asset, "--audio", take, "--text", "The quick brown fox jumps over the lazy dog.",
                  "--add-face", "-o", tmp_path / "a")
     assert result.exit_code == 1
-    assert "does not match the text" in single_error_line(result)
+    assert "does not match the text" in single_error_line(result, "speech-sync")
     missing = run("speech-sync", reference_asset, "--audio", tmp_path / "nope.wav", "--text", "Hi.", "--add-face",
                   "-o", tmp_path / "a")
     assert missing.exit_code == 2
-    single_error_line(missing)
+    single_error_line(missing, "speech-sync")
     assert not (tmp_path / "a").exists()
 
 
@@ -611,7 +598,7 @@ def test_corrupt_or_mismatched_recordings(reference_asset, recording, tmp_path):
 def test_bad_options_are_usage_errors(reference_asset, tmp_path, flags, message):
     result = run("speech-sync", reference_asset, "--text", "Hello.", "--add-face", *flags, "-o", tmp_path / "out")
     assert result.exit_code == 2
-    assert message in single_error_line(result)
+    assert message in single_error_line(result, "speech-sync")
     assert not (tmp_path / "out").exists()
 
 
@@ -620,24 +607,24 @@ def test_existing_output_needs_force(reference_asset, tmp_path):
     output.mkdir()
     (output / "keep.txt").write_text("mine")
     refused = run("speech-sync", reference_asset, "--text", "Hello.", "--add-face", "-o", output)
-    assert refused.exit_code == 2 and "is not a vrz asset" in single_error_line(refused)
+    assert refused.exit_code == 2 and "is not a vrz asset" in single_error_line(refused, "speech-sync")
     assert (output / "keep.txt").read_text() == "mine"
     # A folder vrz did not write is never replaced, even with --force.
     foreign = run("speech-sync", reference_asset, "--text", "Hello.", "--add-face", "--force", "-o", output)
-    assert foreign.exit_code == 2 and "is not a vrz asset" in single_error_line(foreign)
+    assert foreign.exit_code == 2 and "is not a vrz asset" in single_error_line(foreign, "speech-sync")
     assert (output / "keep.txt").read_text() == "mine"
     (output / "keep.txt").unlink()
     output.rmdir()
     first = run("speech-sync", reference_asset, "--text", "Hello.", "--add-face", "-o", output)
     assert first.exit_code == 0, first.stderr
     refused = run("speech-sync", reference_asset, "--text", "Hello.", "--add-face", "-o", output)
-    assert refused.exit_code == 2 and "--force" in single_error_line(refused)
+    assert refused.exit_code == 2 and "--force" in single_error_line(refused, "speech-sync")
     forced = run("speech-sync", reference_asset, "--text", "Goodbye.", "--add-face", "--force", "-o", output)
     assert forced.exit_code == 0, forced.stderr
     assert (output / "taken.usda").is_file() and "Goodbye" in (output / "speech.usda").read_text()
     inside = run("speech-sync", reference_asset, "--text", "Hello.", "--add-face", "-o", reference_asset / "sub")
     assert inside.exit_code == 2
-    single_error_line(inside)
+    single_error_line(inside, "speech-sync")
 
 
 def test_a_registered_engine_is_an_engine_of_the_step(reference_asset, tmp_path, monkeypatch):

@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from support.gltf_tools import assert_valid_glb
-from support.graph_assets import WALKS, loaded, run, single_error_line, walk_assets, walk_graph  # noqa: F401 (fixtures)
+from support.cli_tools import run, single_error_line
+from support.graph_assets import WALKS, loaded, walk_assets, walk_graph  # noqa: F401 (fixtures)
 from vrz_cli.build_graph import BuildGraphOptions, build_graph
 from vrz_cli.errors import UsageError
 from vrz_cli.synth import SynthOptions, SynthResult, start_node_for, synth

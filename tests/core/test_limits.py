@@ -6,29 +6,13 @@ import time
 from pathlib import Path
 
 import pytest
-from click.testing import CliRunner
 
-from vrz_cli.cli import cli
+from support.cli_tools import RIGGED_GLB, RUN_BVH, run, single_error_line
 from vrz_cli.core.limits import MAX_FRAMES_PER_SECOND, MAX_JOINT_SAMPLES, check_frame_rate, check_joint_samples
 from vrz_cli.errors import BadDataError, UsageError
 from vrz_cli.hanim_skeleton import HanimSkeletonOptions, hanim_skeleton
 from vrz_cli.speech_sync import DEFAULT_MAX_CHARACTERS, SpeechSyncOptions, read_text_file
 
-REPO = Path(__file__).resolve().parents[2]
-RUN_BVH = REPO / "tests" / "golden" / "retarget_loa1" / "input" / "run.bvh"
-RIGGED_GLB = REPO / "tests" / "golden" / "character_skinned" / "input" / "rigged.glb"
-
-
-def run(*args):
-    return CliRunner().invoke(cli, [str(arg) for arg in args])
-
-
-def error_line(result, command: str) -> str:
-    lines = result.stderr.strip().splitlines()
-    assert len(lines) == 1, result.stderr
-    assert lines[0].startswith(f"vrz {command}: error: "), lines[0]
-    assert "Traceback" not in result.stderr and "internal error" not in lines[0]
-    return lines[0]
 
 
 @pytest.fixture(scope="module")
@@ -66,7 +50,7 @@ def test_long_text_is_refused_before_synthesis(person, tmp_path):
     result = run("speech-sync", person, "--text", text, "--add-face", "-o", tmp_path / "out")
     assert time.perf_counter() - started < 5.0
     assert result.exit_code == 2
-    line = error_line(result, "speech-sync")
+    line = single_error_line(result, "speech-sync")
     assert "20,800 characters" in line and "--max-characters" in line
     assert sorted(p.name for p in tmp_path.iterdir()) == []
 
@@ -78,7 +62,7 @@ def test_megabyte_text_file_is_refused_at_once(person, tmp_path):
     result = run("speech-sync", person, "--text-file", big, "--add-face", "-o", tmp_path / "out")
     elapsed = time.perf_counter() - started
     assert result.exit_code == 2
-    assert "more than 20,000 characters" in error_line(result, "speech-sync")
+    assert "more than 20,000 characters" in single_error_line(result, "speech-sync")
     assert elapsed < 5.0, elapsed
     assert sorted(p.name for p in tmp_path.iterdir()) == ["book.txt"]
 
@@ -86,7 +70,7 @@ def test_megabyte_text_file_is_refused_at_once(person, tmp_path):
 def test_max_characters_is_an_option(person, tmp_path):
     result = run("speech-sync", person, "--text", "Hello there.", "--max-characters", "5", "--add-face",
                  "-o", tmp_path / "out")
-    assert result.exit_code == 2 and "at most 5 (--max-characters" in error_line(result, "speech-sync")
+    assert result.exit_code == 2 and "at most 5 (--max-characters" in single_error_line(result, "speech-sync")
     with pytest.raises(UsageError, match="max_characters"):
         SpeechSyncOptions(text="x" * (DEFAULT_MAX_CHARACTERS + 1))
     with pytest.raises(UsageError, match="max_characters must be a positive integer"):
@@ -96,7 +80,7 @@ def test_max_characters_is_an_option(person, tmp_path):
 
 def test_text_file_must_be_a_regular_file(person, tmp_path):
     result = run("speech-sync", person, "--text-file", "/dev/zero", "--add-face", "-o", tmp_path / "out")
-    assert result.exit_code == 2 and "regular file" in error_line(result, "speech-sync")
+    assert result.exit_code == 2 and "regular file" in single_error_line(result, "speech-sync")
     with pytest.raises(UsageError, match="more than 3 characters"):
         (tmp_path / "t.txt").write_text("four!" * 10)
         read_text_file(tmp_path / "t.txt", max_characters=3)
@@ -108,7 +92,7 @@ def test_text_file_must_be_a_regular_file(person, tmp_path):
 def test_speech_fps_is_bounded(person, tmp_path):
     result = run("speech-sync", person, "--text", "Hello.", "--add-face", "--fps", "1e7", "-o", tmp_path / "out")
     assert result.exit_code == 2
-    assert "--fps must be at most 1000 frames per second" in error_line(result, "speech-sync")
+    assert "--fps must be at most 1000 frames per second" in single_error_line(result, "speech-sync")
     assert not (tmp_path / "out").exists()
 
 
@@ -117,7 +101,7 @@ def test_import_character_fps_is_bounded(tmp_path):
     result = run("import-character", RIGGED_GLB, "-o", tmp_path / "out", "--fps", "1e7")
     assert time.perf_counter() - started < 10.0
     assert result.exit_code == 2
-    assert "--fps must be at most 1000 frames per second" in error_line(result, "import-character")
+    assert "--fps must be at most 1000 frames per second" in single_error_line(result, "import-character")
     assert not (tmp_path / "out").exists()
 
 
@@ -141,5 +125,5 @@ def test_retarget_refuses_a_huge_target_rate(tmp_path):
     result = run("retarget", tmp_path / "run", "--to", tmp_path / "fast", "-o", tmp_path / "out")
     assert time.perf_counter() - started < 30.0
     assert result.exit_code == 1
-    assert "the target's timeCodesPerSecond must be at most 1000" in error_line(result, "retarget")
+    assert "the target's timeCodesPerSecond must be at most 1000" in single_error_line(result, "retarget")
     assert not (tmp_path / "out").exists()

@@ -5,28 +5,14 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from click.testing import CliRunner
 
 from conftest import BVH_DIR
 from vrz_cli.build_graph import BuildGraphOptions, BuildGraphResult, build_graph
-from vrz_cli.cli import cli
 from vrz_cli.import_bvh import ImportBvhOptions, import_bvh
 from vrz_cli.usd.graph_prim import LoadedGraph, read_motion_graph
 from vrz_cli.usd.stage import Asset
 
 WALKS = ("16_23", "16_27", "16_34")
-
-
-def run(*args):
-    return CliRunner().invoke(cli, [str(arg) for arg in args])
-
-
-def single_error_line(result, command: str) -> str:
-    lines = result.stderr.strip().splitlines()
-    assert len(lines) == 1, result.stderr
-    assert lines[0].startswith(f"vrz {command}: error: ")
-    assert "Traceback" not in result.stderr
-    return lines[0]
 
 
 def cut_bvh(source: Path, target: Path, first: int, count: int) -> Path:

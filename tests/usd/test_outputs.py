@@ -17,29 +17,13 @@ import time
 from pathlib import Path
 
 import pytest
-from click.testing import CliRunner
 
-from vrz_cli.cli import cli
+from support.cli_tools import RIGGED_GLB, RUN_BVH, run, single_error_line
 from vrz_cli.errors import UsageError
 from vrz_cli.hanim_skeleton import HanimSkeletonOptions, hanim_skeleton
 from vrz_cli.io.atomic import lock_path_for, output_lock, process_tag, remove_stale
 from vrz_cli.usd.stage import Asset, StageSettings, check_new_output, foreign_reason
 
-REPO = Path(__file__).resolve().parents[2]
-RUN_BVH = REPO / "tests" / "golden" / "retarget_loa1" / "input" / "run.bvh"
-RIGGED_GLB = REPO / "tests" / "golden" / "character_skinned" / "input" / "rigged.glb"
-
-
-def run(*args):
-    return CliRunner().invoke(cli, [str(arg) for arg in args])
-
-
-def error_line(result, command: str) -> str:
-    lines = result.stderr.strip().splitlines()
-    assert len(lines) == 1, result.stderr
-    assert lines[0].startswith(f"vrz {command}: error: "), lines[0]
-    assert "Traceback" not in result.stderr and "internal error" not in lines[0]
-    return lines[0]
 
 
 def vrz_process(*args, cwd=None) -> subprocess.Popen:
@@ -93,7 +77,7 @@ def test_new_assets_carry_the_marker_and_force_replaces_them(tmp_path):
     assert run("hanim", "skeleton", "--skin", "none", "-o", folder).exit_code == 0
     assert "dictionary vrz = {\n            int asset = 1" in (folder / "rig.usda").read_text()
     again = run("hanim", "skeleton", "--skin", "none", "-o", folder)
-    assert again.exit_code == 2 and "--force" in error_line(again, "hanim skeleton")
+    assert again.exit_code == 2 and "--force" in single_error_line(again, "hanim skeleton")
     forced = run("hanim", "skeleton", "--loa", "2", "--skin", "none", "-o", folder, "--force")
     assert forced.exit_code == 0, forced.stderr
     assert "LOA-2" in forced.stdout and sorted(p.name for p in tmp_path.iterdir()) == ["rig"]
@@ -167,7 +151,7 @@ def test_force_refuses_what_is_not_a_vrz_asset(tmp_path, make, reason):
     before = {p: p.read_bytes() for p in tmp_path.rglob("*") if p.is_file()}
     result = run("hanim", "skeleton", "--skin", "none", "-o", target, "--force")
     assert result.exit_code == 2
-    line = error_line(result, "hanim skeleton")
+    line = single_error_line(result, "hanim skeleton")
     assert "is not a vrz asset" in line and "not replacing it" in line and reason in line
     assert {p: p.read_bytes() for p in tmp_path.rglob("*") if p.is_file()} == before
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")], "no staging folder or lock left"
@@ -176,7 +160,7 @@ def test_force_refuses_what_is_not_a_vrz_asset(tmp_path, make, reason):
 def test_an_empty_folder_may_be_replaced(tmp_path):
     (tmp_path / "rig").mkdir()
     refused = run("hanim", "skeleton", "--skin", "none", "-o", tmp_path / "rig")
-    assert refused.exit_code == 2 and "output exists" in error_line(refused, "hanim skeleton")
+    assert refused.exit_code == 2 and "output exists" in single_error_line(refused, "hanim skeleton")
     assert run("hanim", "skeleton", "--skin", "none", "-o", tmp_path / "rig", "--force").exit_code == 0
 
 
@@ -211,7 +195,7 @@ def test_every_step_refuses_to_replace_a_user_folder(tmp_path, motion_assets, co
         assert "is not a vrz asset" in result.stderr and "Traceback" not in result.stderr
     else:
         assert result.exit_code == 2
-        assert "is not a vrz asset" in error_line(result, command)
+        assert "is not a vrz asset" in single_error_line(result, command)
     assert (user / "thesis.tex").read_text() == "years of work"
     assert sorted(p.name for p in user.iterdir()) == ["thesis.tex"]
 
@@ -225,7 +209,7 @@ def test_dot_outputs_are_refused(tmp_path, monkeypatch, output):
     for force in ([], ["--force"]):
         result = run("hanim", "skeleton", "--skin", "none", "-o", output, *force)
         assert result.exit_code == 2
-        assert "names a folder, not a new output" in error_line(result, "hanim skeleton")
+        assert "names a folder, not a new output" in single_error_line(result, "hanim skeleton")
     assert (inside / "keep.txt").read_text() == "x"
 
 
@@ -233,7 +217,7 @@ def test_the_current_folder_is_never_replaced(own_rig, monkeypatch):
     monkeypatch.chdir(own_rig)
     result = run("hanim", "skeleton", "--skin", "none", "-o", Path("..") / "rig", "--force")
     assert result.exit_code == 2
-    assert "is the current folder" in error_line(result, "hanim skeleton")
+    assert "is the current folder" in single_error_line(result, "hanim skeleton")
     assert (own_rig / "rig.usda").is_file()
 
 
@@ -286,7 +270,7 @@ def test_outputs_never_replace_devices_fifos_sockets_or_links(rig, tmp_path, com
             before = os.lstat(output)
             result = run(command, source, "-o", output, *motion)
             assert result.exit_code == 2, (output, result.stderr)
-            assert message in error_line(result, command)
+            assert message in single_error_line(result, command)
             after = os.lstat(output)
             assert stat.S_IFMT(after.st_mode) == stat.S_IFMT(before.st_mode) and after.st_ino == before.st_ino
     finally:
@@ -294,7 +278,7 @@ def test_outputs_never_replace_devices_fifos_sockets_or_links(rig, tmp_path, com
     assert precious.read_text() == "keep"
     assert stat.S_ISCHR(os.stat("/dev/full").st_mode)
     folder = run(command, source, "-o", tmp_path, *motion)
-    assert folder.exit_code == 2 and "is a directory" in error_line(folder, command)
+    assert folder.exit_code == 2 and "is a directory" in single_error_line(folder, command)
 
 
 @pytest.mark.parametrize("command", ["export-gltf", "export-bvh"])
@@ -314,10 +298,10 @@ def test_bad_output_places_are_one_line_each(rig, tmp_path, command, monkeypatch
     for output, message in cases:
         result = run(command, source, "-o", output, *extra)
         assert result.exit_code == 2, (output, result.stderr)
-        assert message in error_line(result, command)
+        assert message in single_error_line(result, command)
     monkeypatch.chdir(tmp_path)
     dot = run(command, source, "-o", ".", *extra)
-    assert dot.exit_code == 2 and "directory" in error_line(dot, command)
+    assert dot.exit_code == 2 and "directory" in single_error_line(dot, command)
 
 
 def _lock_folder(folder: Path, locked: bool) -> None:
@@ -337,7 +321,7 @@ def test_read_only_folder(rig, tmp_path):
             (locked / "probe").write_text("x")
         result = run("export-gltf", rig, "-o", locked / "out.glb", "--no-validate")
         assert result.exit_code == 2, result.stderr
-        assert "permission denied" in error_line(result, "export-gltf")
+        assert "permission denied" in single_error_line(result, "export-gltf")
         assert list(locked.iterdir()) == []
     finally:
         _lock_folder(locked, False)
@@ -370,7 +354,7 @@ def test_export_gltf_never_overwrites_the_assets_files(speaking, name):
     before = tree(speaking)
     result = run("export-gltf", speaking, "-o", speaking / name, "--no-validate")
     assert result.exit_code == 2
-    assert "a file of the asset being read" in error_line(result, "export-gltf")
+    assert "a file of the asset being read" in single_error_line(result, "export-gltf")
     assert tree(speaking) == before
 
 
@@ -379,7 +363,7 @@ def test_export_gltf_sidecar_audio_never_overwrites_the_assets_audio(speaking):
     # speech.glb's audio would go to speech.wav, the asset's own recording.
     result = run("export-gltf", speaking, "-o", speaking / "speech.glb", "--no-validate")
     assert result.exit_code == 2
-    assert "a file of the asset being read" in error_line(result, "export-gltf")
+    assert "a file of the asset being read" in single_error_line(result, "export-gltf")
     assert tree(speaking) == {**before, **{k: v for k, v in tree(speaking).items() if k == "speech.glb"}}
     (speaking / "speech.glb").unlink(missing_ok=True)
 
@@ -391,7 +375,7 @@ def test_export_bvh_never_overwrites_the_assets_files(tmp_path, name):
     before = tree(asset)
     result = run("export-bvh", asset, "-o", asset / name)
     assert result.exit_code == 2
-    assert "a file of the asset being read" in error_line(result, "export-bvh")
+    assert "a file of the asset being read" in single_error_line(result, "export-bvh")
     assert tree(asset) == before
     beside = run("export-bvh", asset, "-o", asset / "copy.bvh")
     assert beside.exit_code == 0, beside.stderr
@@ -436,7 +420,7 @@ def test_export_gltf_is_locked_too(rig, tmp_path):
     try:
         result = run("export-gltf", rig, "-o", target, "--no-validate")
         assert result.exit_code == 2
-        assert f"is being written by process {holder.pid}" in error_line(result, "export-gltf")
+        assert f"is being written by process {holder.pid}" in single_error_line(result, "export-gltf")
         assert not target.exists()
     finally:
         kill(holder)
@@ -569,5 +553,5 @@ def test_bad_asset_output_places_are_one_line_each(tmp_path, monkeypatch, where,
     for force in ([], ["--force"]):
         result = run("hanim", "skeleton", "--skin", "none", "-o", where, *force)
         assert result.exit_code == 2, result.stderr
-        assert message in error_line(result, "hanim skeleton")
+        assert message in single_error_line(result, "hanim skeleton")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["dangling", "plain"]
