@@ -474,21 +474,26 @@ def speech_sync(asset_path: str | os.PathLike, output: str | os.PathLike,
     in_place = _same_asset(source_root, output)
     if not in_place:
         check_new_output(output, options.force)
-    source = Asset.open(source_root)
-    # Fail on a face-less asset before spending time on speech.
-    _check_faces(source, find_skeleton_prim(source), options)
-    opened = time.perf_counter()
-    utterance = speak(options)
-    synthesized = time.perf_counter()
+
+    def speak_into(asset: Asset) -> tuple[SpeechSyncResult, float, float]:
+        # Fail on a face-less asset before spending time on speech.
+        _check_faces(asset, find_skeleton_prim(asset), options)
+        opened = time.perf_counter()
+        utterance = speak(options)
+        synthesized = time.perf_counter()
+        return write_speech(asset, utterance, options), opened, synthesized
+
     if in_place:
+        source = Asset.open(source_root)
         # One writer at a time: a second in-place run is refused, not interleaved.
         with output_lock(source_root.parent):
-            result = write_speech(source, utterance, options)
+            result, opened, synthesized = speak_into(source)
         source.close()
     else:
-        source.close()
+        # The copy is the only asset opened (its layers parsed once); on any
+        # error, the staged copy is removed and nothing appears at ``output``.
         with Asset.derive(source_root, output, force=options.force) as copy:
-            result = write_speech(copy, utterance, options)
+            result, opened, synthesized = speak_into(copy)
         result = replace(result, asset_path=output / result.asset_path.name, audio_path=output / AUDIO_FILE)
     finished = time.perf_counter()
     timings = {"open": opened - started, "synthesis": synthesized - opened, **result.timings,

@@ -19,38 +19,56 @@ The public API is re-exported here, so callers write
 Metres, +Y up, the humanoid faces +Z with its left side at +X.
 """
 
-from vrz_cli.hanim.mapping_file import load_mapping_file
-from vrz_cli.hanim.names import (
-    ALL_JOINT_NAMES,
-    HANIM_VERSION,
-    LEGACY_JOINT_ALIASES,
-    LEVELS_OF_ARTICULATION,
-    LOA4_FOOT_RENAMES,
-    USD_SITE_KINDS,
-    HAnimJoint,
-    canonical_joint_name,
-    end_effector_site,
-    is_known_joint,
-    is_known_segment,
-    is_known_site,
-    joint_at_loa,
-    joint_info,
-    joint_names,
-    joints,
-    missing_joints,
-    segment_for_joint,
-    site_kind,
-)
-from vrz_cli.hanim.presets import (
-    DETECTION_THRESHOLD,
-    PRESETS,
-    MappingPreset,
-    detect_convention,
-    map_joint_names,
-    preset,
-    preset_names,
-)
-from vrz_cli.hanim.reference import ReferenceSite, ReferenceSkeleton, reference_skeleton
+# The names above load their module on first use (PEP 562), so importing one
+# submodule (e.g. the presets, on every import-bvh) does not pay for the others.
+_EXPORTS = {
+    "load_mapping_file": "mapping_file",
+    "ALL_JOINT_NAMES": "names",
+    "HANIM_VERSION": "names",
+    "LEGACY_JOINT_ALIASES": "names",
+    "LEVELS_OF_ARTICULATION": "names",
+    "LOA4_FOOT_RENAMES": "names",
+    "USD_SITE_KINDS": "names",
+    "HAnimJoint": "names",
+    "canonical_joint_name": "names",
+    "end_effector_site": "names",
+    "is_known_joint": "names",
+    "is_known_segment": "names",
+    "is_known_site": "names",
+    "joint_at_loa": "names",
+    "joint_info": "names",
+    "joint_names": "names",
+    "joints": "names",
+    "missing_joints": "names",
+    "segment_for_joint": "names",
+    "site_kind": "names",
+    "DETECTION_THRESHOLD": "presets",
+    "PRESETS": "presets",
+    "MappingPreset": "presets",
+    "detect_convention": "presets",
+    "map_joint_names": "presets",
+    "preset": "presets",
+    "preset_names": "presets",
+    "ReferenceSite": "reference",
+    "ReferenceSkeleton": "reference",
+    "reference_skeleton": "reference",
+}
+
+
+def __getattr__(name: str):
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    import importlib
+
+    value = getattr(importlib.import_module(f"{__name__}.{module}"), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *_EXPORTS})
+
 
 __all__ = [
     "ALL_JOINT_NAMES",

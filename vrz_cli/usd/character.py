@@ -23,7 +23,7 @@ from vrz_cli.hanim.naming import site_names_for_tips
 from vrz_cli.usd.humanoid import Site, apply_humanoid_api, write_sites
 from vrz_cli.usd.integument import GeometryLevel, write_geometry, write_material
 from vrz_cli.usd.schemas import SPEECH, VISEME_SET_API
-from vrz_cli.usd.skel import MOTION_SCOPE, SKELETON_PRIM, usd_matrices, write_animation, write_skeleton
+from vrz_cli.usd.skel import MOTION_SCOPE, SKELETON_PRIM, set_frame_samples, usd_matrices, write_animation, write_skeleton
 from vrz_cli.usd.stage import Asset
 
 if TYPE_CHECKING:
@@ -115,8 +115,7 @@ def write_motion_layer(asset: Asset, character: Character) -> None:
                 animation.CreateBlendShapesAttr(Vt.TokenArray(tokens))
                 weights_attribute = animation.CreateBlendShapeWeightsAttr()
                 weights32 = np.ascontiguousarray(clip.blend_shape_weights, dtype=np.float32)
-                for frame in range(clip.frame_count):
-                    weights_attribute.Set(Vt.FloatArray.FromNumpy(weights32[frame]), float(frame))
+                set_frame_samples(weights_attribute, weights32[:clip.frame_count], Vt.FloatArray.FromNumpy)
             prim = animation.GetPrim()
             prim.SetCustomDataByKey("vrz:source", character.source)
             prim.SetCustomDataByKey("vrz:sourceName", clip.source_name)

@@ -23,7 +23,7 @@ from pxr import Sdf, UsdGeom, Vt
 from vrz_cli.core.skeleton import Skeleton
 from vrz_cli.hanim.naming import Naming, site_names_for_tips
 from vrz_cli.usd.humanoid import Site, apply_humanoid_api, write_sites
-from vrz_cli.usd.skel import MOTION_SCOPE, SKELETON_PRIM, bind_animation, write_animation, write_skeleton
+from vrz_cli.usd.skel import MOTION_SCOPE, SKELETON_PRIM, bind_animation, set_frame_samples, write_animation, write_skeleton
 from vrz_cli.usd.stage import Asset
 
 
@@ -89,9 +89,7 @@ def write_retargeted_clips(asset: Asset, skel_path, joint_paths: list[str], clip
             animation = write_animation(stage, path, joint_paths, translations, rotations)
             for side, flags in contacts.items():
                 attribute = animation.GetPrim().CreateAttribute(f"vrz:contact:{side}", Sdf.ValueTypeNames.Bool, custom=True)
-                with Sdf.ChangeBlock():
-                    for frame, value in enumerate(flags):
-                        attribute.Set(bool(value), float(frame))
+                set_frame_samples(attribute, [bool(value) for value in flags])
             names.append(path.name)
             if index == 0:
                 bind_animation(stage, skel_path, path)

@@ -143,18 +143,30 @@ def write_animation(
     scales_attr = animation.CreateScalesAttr()
     translations32 = np.ascontiguousarray(local_translations, dtype=np.float32)
     rotations32 = np.ascontiguousarray(quat.normalize(local_rotations), dtype=np.float32)
-    # One change block: USD sends its notices once, not once per sample.
-    with Sdf.ChangeBlock():
-        for frame in range(translations32.shape[0]):
-            translations_attr.Set(Vt.Vec3fArray.FromNumpy(translations32[frame]), float(frame))
-            rotations_attr.Set(Vt.QuatfArray.FromNumpy(rotations32[frame]), float(frame))
-        if local_scales is None or np.allclose(local_scales, 1.0):
-            scales_attr.Set(Vt.Vec3hArray.FromNumpy(np.ones((len(joint_paths), 3), dtype=np.float16)))
-        else:
-            scales16 = np.ascontiguousarray(local_scales, dtype=np.float16)
-            for frame in range(scales16.shape[0]):
-                scales_attr.Set(Vt.Vec3hArray.FromNumpy(scales16[frame]), float(frame))
+    set_frame_samples(translations_attr, translations32, Vt.Vec3fArray.FromNumpy)
+    set_frame_samples(rotations_attr, rotations32, Vt.QuatfArray.FromNumpy)
+    if local_scales is None or np.allclose(local_scales, 1.0):
+        scales_attr.Set(Vt.Vec3hArray.FromNumpy(np.ones((len(joint_paths), 3), dtype=np.float16)))
+    else:
+        set_frame_samples(scales_attr, np.ascontiguousarray(local_scales, dtype=np.float16), Vt.Vec3hArray.FromNumpy)
     return animation
+
+
+def set_frame_samples(attribute, values, convert=None) -> None:
+    """Author ``values[f]`` (converted by ``convert``, e.g. ``Vt.Vec3fArray.FromNumpy``) at time code ``f``, for every frame.
+
+    Writes straight into the stage's edit-target layer inside one change block:
+    per sample, ``Sdf.Layer.SetTimeSample`` costs about a third of
+    ``Usd.Attribute.Set`` (the value resolution and notices are skipped), which
+    is most of a long clip's write. The attribute must already have a spec in
+    that layer (it does once created through the stage with that edit target).
+    """
+    edit_target = attribute.GetStage().GetEditTarget()
+    layer = edit_target.GetLayer()
+    spec_path = edit_target.MapToSpecPath(attribute.GetPath())
+    with Sdf.ChangeBlock():
+        for frame, value in enumerate(values):
+            layer.SetTimeSample(spec_path, float(frame), convert(value) if convert is not None else value)
 
 
 def _sampled(attribute, times: list[float], width: int, joint_count: int, default: np.ndarray) -> np.ndarray:

@@ -1,0 +1,6 @@
+"""Click adapters of the newer commands, one module per command, loaded lazily by :mod:`vrz_cli.cli`.
+
+Each module defines one ``click.Command`` and imports only click and
+:mod:`vrz_cli.cli` (for the shared option types) at import time; the step it
+runs is imported inside the command. Register it in ``vrz_cli.cli.LAZY_COMMANDS``.
+"""
