@@ -6,7 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 apt_packages=(g++ nodejs npm libtinygltf-dev nlohmann-json3-dev libstb-dev
-              espeak-ng libespeak-ng1 festival festvox-kallpc16k)
+              espeak-ng libespeak-ng1 festival festvox-kallpc16k chromium)
 missing=()
 for package in "${apt_packages[@]}"; do
   dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" || missing+=("$package")
@@ -28,7 +28,7 @@ fi
 python3 -m pip install --quiet --disable-pip-version-check -e '.[test,bench]'
 command -v pyenv >/dev/null && pyenv rehash || true
 
-if [ ! -d node_modules/gltf-validator ] || [ package-lock.json -nt node_modules/.package-lock.json ]; then
+if [ ! -d node_modules/gltf-validator ] || [ ! -d node_modules/mikktspace ] || [ ! -d node_modules/three ] || [ package-lock.json -nt node_modules/.package-lock.json ]; then
   npm ci --no-audit --no-fund --loglevel=error
 fi
 echo "setup: done ($(python3 -c 'import vrz_cli; print("vrz", vrz_cli.__version__)'))" >&2

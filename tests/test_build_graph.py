@@ -73,9 +73,12 @@ def test_calibration_frame_detection():
     rng = np.random.default_rng(3)
     small_steps = quat.from_axis_angle(np.array([1.0, 0.0, 0.0]), np.cumsum(rng.uniform(0.0, 0.02, (60, 5)), axis=0))
     assert motion.calibration_frames(small_steps) == 0
-    calibrated = small_steps.copy()
-    calibrated[0] = quat.from_axis_angle(np.array([0.0, 0.0, 1.0]), np.full(5, 1.2))
+    # A calibration frame is the rest pose (all rotations zero) far from frame 1 (vrz_cli/core/calibration.py).
+    calibrated = quat.from_axis_angle(np.array([1.0, 0.0, 0.0]), 0.6 + np.cumsum(rng.uniform(0.0, 0.02, (60, 5)), axis=0))
+    calibrated[0] = quat.IDENTITY
     assert motion.calibration_frames(calibrated) == 1
+    calibrated[0] = quat.from_axis_angle(np.array([0.0, 0.0, 1.0]), np.full(5, 1.2))
+    assert motion.calibration_frames(calibrated) == 0, "far from frame 1, but not at rest: motion"
 
 
 def test_build_graph_cli_reports_what_was_built_and_pruned(walk_assets, tmp_path):

@@ -26,6 +26,7 @@ from vrz_cli.import_bvh import ImportBvhOptions, import_bvh
 
 REPO = Path(__file__).resolve().parent.parent
 SAMPLES = REPO / "samples"
+MUSCLES = SAMPLES / "muscles" / "hanim_loa2.toml"
 DENIED = Path("/sys/vrz-exit-code-test")  # sysfs refuses new files to everyone: EACCES
 
 
@@ -141,6 +142,12 @@ CASES = [
     ("denied", "graph-eval", lambda w: ["graph-eval", w.graph, "--resolution", "2", "--sweep", "1", "-o", DENIED], 2),
     ("bad data", "graph-eval", lambda w: ["graph-eval", w.corrupt, "-o", w.root / "v3"], 1),
     ("bad option", "graph-eval", lambda w: ["graph-eval", w.graph, "-o", w.root / "v4", "--extent", "0"], 2),
+    ("exists", "bake-muscles", lambda w: ["bake-muscles", w.asset, "--muscles", MUSCLES, "-o", w.existing("bake-muscles")], 2),
+    ("missing", "bake-muscles", lambda w: ["bake-muscles", w.root / "nope", "--muscles", MUSCLES, "-o", w.root / "m1"], 2),
+    ("unreadable", "bake-muscles", lambda w: ["bake-muscles", w.unreadable, "--muscles", MUSCLES, "-o", w.root / "m2"], 2),
+    ("denied", "bake-muscles", lambda w: ["bake-muscles", w.asset, "--muscles", MUSCLES, "-o", DENIED], 2),
+    ("bad data", "bake-muscles", lambda w: ["bake-muscles", w.corrupt, "--muscles", MUSCLES, "-o", w.root / "m3"], 1),
+    ("bad option", "bake-muscles", lambda w: ["bake-muscles", w.asset, "--muscles", MUSCLES, "--mesh", "cube", "-o", w.root / "m4"], 2),
     ("exists", "demo", lambda w: ["demo", "-o", w.taken], 2),
     ("denied", "demo", lambda w: ["demo", "-o", DENIED], 2),
 ]
@@ -162,7 +169,9 @@ def test_every_subcommand_is_in_the_table():
     import click
 
     names = set()
-    for name, command in cli.commands.items():
+    # list_commands/get_command: the lazily loaded commands (vrz_cli/commands) count too, loaded or not.
+    context = click.Context(cli)
+    for name, command in ((name, cli.get_command(context, name)) for name in cli.list_commands(context)):
         if isinstance(command, click.Group):
             names |= {f"{name} {sub}" for sub in command.commands if sub != "joints"}
         else:

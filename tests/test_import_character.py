@@ -113,8 +113,8 @@ class GltfReference:
             else:
                 local[index] = [np.array(node.get("translation", [0, 0, 0]), float), np.array(node.get("rotation", [0, 0, 0, 1]), float),
                                 np.array(node.get("scale", [1, 1, 1]), float)]
-        if animation is not None:
-            clip = self.json["animations"][animation]
+        # One animation, or the several that import-character merged into one clip.
+        for clip in [self.json["animations"][index] for index in ([] if animation is None else np.atleast_1d(animation))]:
             for channel in clip["channels"]:
                 sampler = clip["samplers"][channel["sampler"]]
                 interpolation = sampler.get("interpolation", "LINEAR")
@@ -214,8 +214,12 @@ def asset_points(state, clip, frame):
     local, shape_weights = state["rest"], {}
     if clip is not None:
         animation = UsdSkel.Animation(state["stage"].GetPrimAtPath(state["root"].AppendChild("Motion").AppendChild(clip)))
-        local = trs_matrices(np.array(animation.GetTranslationsAttr().Get(frame), float), np.array(animation.GetRotationsAttr().Get(frame), float),
-                             np.array(animation.GetScalesAttr().Get(frame), float))
+        # A clip keys the joints it drives; the others keep their rest transform.
+        columns = [state["tokens"].index(str(token)) for token in animation.GetJointsAttr().Get()]
+        local = state["rest"].copy()
+        local[columns] = trs_matrices(np.array(animation.GetTranslationsAttr().Get(frame), float),
+                                      np.array(animation.GetRotationsAttr().Get(frame), float),
+                                      np.array(animation.GetScalesAttr().Get(frame), float))
         names = list(animation.GetBlendShapesAttr().Get() or [])
         if names:
             shape_weights = dict(zip(names, np.array(animation.GetBlendShapeWeightsAttr().Get(frame), float)))
@@ -264,9 +268,12 @@ def test_import_matches_the_gltf_skinning_equation(path, imported):
     fps = state["stage"].GetTimeCodesPerSecond()
     cases = [(None, None, 0.0)]
     animation_count = len(reference.json.get("animations", []))
-    assert len(state["clips"]) == animation_count
+    # Each glTF animation went into exactly one clip (several on one timeline merge into one).
+    sources = [list(state["stage"].GetPrimAtPath(state["root"].AppendChild("Motion").AppendChild(clip))
+                    .GetCustomDataByKey("vrz:sourceAnimations") or [index]) for index, clip in enumerate(state["clips"])]
+    assert sorted(index for group in sources for index in group) == list(range(animation_count))
     if animation_count:
-        cases += [(0, state["clips"][0], frame) for frame in FRAMES]
+        cases += [(sources[0], state["clips"][0], frame) for frame in FRAMES]
     for animation, clip, frame in cases:
         posed = asset_points(state, clip, frame)
         expected = {name: reference.points(node, animation, frame / fps) for name, (node, _) in posed.items()}
@@ -303,8 +310,11 @@ def test_import_validates_and_round_trips_through_glb(path, imported):
     # tinygltf counts POSITION per primitive; primitives of one mesh share their vertices.
     assert loaded["vertex_count"] == sum(exported_json["accessors"][p["attributes"]["POSITION"]]["count"]
                                          for mesh in exported_json["meshes"] for p in mesh["primitives"])
-    assert sum(exported_json["accessors"][mesh["primitives"][0]["attributes"]["POSITION"]]["count"]
-               for mesh in exported_json["meshes"]) == run["first"].vertices == run["exported"].vertices
+    written = sum(exported_json["accessors"][mesh["primitives"][0]["attributes"]["POSITION"]]["count"]
+                  for mesh in exported_json["meshes"])
+    # Normal-mapped meshes gain copies of their UV-mirror-line vertices (for
+    # their MikkTSpace tangents), appended after the original vertices.
+    assert written == run["exported"].vertices >= run["first"].vertices
 
     first, second = asset_state(run["first"].asset_path.parent), asset_state(run["second"].asset_path.parent)
     assert len(second["tokens"]) == len(first["tokens"]) == run["first"].joints
@@ -312,11 +322,13 @@ def test_import_validates_and_round_trips_through_glb(path, imported):
     assert sorted(second["meshes"]) == sorted(first["meshes"])
     for name, (_, mesh) in first["meshes"].items():
         other = second["meshes"][name][1]
-        assert len(other.points) == len(mesh.points)
+        normal_mapped = any(material.normal_texture is not None for material in mesh.materials)
+        assert len(other.points) >= len(mesh.points) if normal_mapped else len(other.points) == len(mesh.points)
         assert other.blend_shape_count == mesh.blend_shape_count
         if mesh.blend_shape_count:
             assert other.blend_shapes.source_names == mesh.blend_shapes.source_names
-            assert np.abs(other.blend_shapes.offsets - mesh.blend_shapes.offsets).max() <= 1e-6 * max(1.0, np.abs(mesh.points).max())
+            assert np.abs(other.blend_shapes.offsets[:, :len(mesh.points)] - mesh.blend_shapes.offsets).max() \
+                <= 1e-6 * max(1.0, np.abs(mesh.points).max())
         for material, other_material in zip(mesh.materials, other.materials):
             for slot, texture in material.textures().items():
                 pixels, _ = read_image(texture.resolved_path)
@@ -328,7 +340,7 @@ def test_import_validates_and_round_trips_through_glb(path, imported):
             posed, reposed = asset_points(first, clip, frame), asset_points(second, clip, frame)
             size = _model_size(points for _, points in posed.values())
             for name, (_, points) in posed.items():
-                assert np.abs(reposed[name][1] - points).max() <= 1e-5 * size, (name, clip, frame)
+                assert np.abs(reposed[name][1][:len(points)] - points).max() <= 1e-5 * size, (name, clip, frame)
 
 
 @pytest.mark.parametrize("name", ["CesiumMan.glb", "RobotExpressive.glb", "SimpleMorph.gltf", "Fox.glb"])
@@ -376,7 +388,9 @@ def test_valid_avatar_meshopt_quantized_webp_and_rocketbox_visemes(imported):
     assert run["first"].convention == "mixamo" and run["first"].hanim_mapped > 40
     folder = run["first"].asset_path.parent
     textures = sorted(path.name for path in (folder / "textures").iterdir())
-    assert textures == ["A_F_Casual_1_color.png", "A_F_Casual_1_color_thumb.png", "A_F_Casual_1_high_nm.png"]
+    # PNGs for USD; the WebP sources kept beside them for exports that keep the format.
+    assert textures == ["A_F_Casual_1_color.png", "A_F_Casual_1_color.webp", "A_F_Casual_1_color_thumb.png",
+                        "A_F_Casual_1_high_nm.png", "A_F_Casual_1_high_nm.webp"]
     state = asset_state(folder)
     head_prim, head = state["meshes"]["H_DDS_HighRes"]
     assert head_prim.GetAttribute("viseme:set").Get() == "oculus15"

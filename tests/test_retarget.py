@@ -59,8 +59,11 @@ def test_foot_slip_after_cleanup_on_walks(walk, assets, tmp_path):
 def test_same_topology_reproduces_bone_directions(assets, tmp_path):
     """CMU 35_17 onto the 3dsMax-release skeleton (different names and offsets, same layout)."""
     out = tmp_path / "out"
-    retarget(assets / "35_17", assets / "131_01", out, RetargetOptions(cleanup=False))
+    result = retarget(assets / "35_17", assets / "131_01", out, RetargetOptions(cleanup=False))
     source, source_hanim, source_positions = _world(assets / "35_17" / "35_17.usda")
+    # The T-pose frame 0 is left out (core/calibration.py): target frame f is source frame f + 1.
+    assert result.report["clips"][0]["calibration_frames_skipped"] == 1
+    source_positions = source_positions[1:]
     target, target_hanim, target_positions = _world(out)
     for parent, child in [("l_shoulder", "l_elbow"), ("l_elbow", "l_radiocarpal"), ("r_hip", "r_knee"), ("r_knee", "r_talocrural")]:
         a = source_positions[:, source_hanim.index(child)] - source_positions[:, source_hanim.index(parent)]
@@ -76,6 +79,7 @@ def test_different_topology_and_rest_pose(assets, tmp_path):
     clip = result.report["clips"][0]
     assert len(clip["unmapped_target_joints"]) > 30, "LOA-2 fingers and vertebrae have no CMU partner"
     source, source_hanim, source_positions = _world(assets / "35_17" / "35_17.usda")
+    source_positions = source_positions[clip["calibration_frames_skipped"]:]
     target, target_hanim, target_positions = _world(out)
     frames = np.arange(0, source_positions.shape[0], 2)
     for parent, child in [("l_shoulder", "l_elbow"), ("l_knee", "l_talocrural")]:

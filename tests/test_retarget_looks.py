@@ -43,24 +43,10 @@ CONTACT_RANGE_M = (-0.01, 0.02)
 BELOW_FLOOR_M = -0.02
 EFFECTOR_LIMB_LENGTHS = 0.10
 
-# Where the method does not reach the issue's goals yet (docs/design.md,
-# "Retargeting: twist, rest frames, root height"): these cases are expected
-# to fail their goal (strict: a fix makes the test say so).
-TWIST_GAPS = {
-    # A rest-pose difference (arms down, CMU's T-pose) adds twist to a limb's swing.
-    ("cesium", "hop"), ("cesium", "run"), ("loa1", "turn"), ("loa2", "run"), ("loa2", "turn"),
-    # The hop's arm swing twists the source's shoulders by ~60°; the targets add 20–30°.
-    ("robot", "hop"), ("valid", "hop"), ("vrm0", "hop"), ("vrm1", "hop"),
-}
-EFFECTOR_GAPS = {("robot", "hop"), ("robot", "run"), ("vrm0", "run"), ("vrm1", "hop"), ("vrm1", "run")}
-# The ankle is placed, not the sole: heel strike and toe-off put the mesh up to 4 cm
-# below, and loose contact flags at the end of a step up to 5 cm above (13 cm on the
-# robot, whose feet are axis gizmos).
-FLOOR_GAPS = {(character, clip) for character in ("cesium", "loa1", "loa2", "robot", "valid", "vrm0")
-              for clip in ("hop", "run", "turn", "walk")} - {("cesium", "run"), ("valid", "turn"), ("valid", "walk")}
-# What the floor is held to today, everywhere: before the fix, the feet of these
-# retargets floated 3–15 cm above it.
-FLOOR_REACHED_M = (-0.04, 0.06)
+# Every case reaches every goal (docs/design.md, "Retargeting: twist, rest frames, root height"):
+# the twist about each limb bone is the source's (retarget_twist), wrists reach as far as the
+# source's in arm lengths, and the soles, not the ankles, are placed on the floor (retarget_feet).
+SLIP_MPS = 0.02
 
 
 def _trimmed_bvh(source: Path, target: Path, first: int, count: int) -> Path:
@@ -112,17 +98,11 @@ def reports(sources, characters, tmp_path_factory):
     return report
 
 
-def _gap(request, character: str, clip: str, gaps: set, what: str) -> None:
-    if (character, clip) in gaps:
-        request.applymarker(pytest.mark.xfail(strict=True, reason=f"{what} not reached yet for {character} {clip}"))
-
-
 CASES = [(character, clip) for character in sorted(CHARACTERS) for clip in sorted(CLIPS)]
 
 
 @pytest.mark.parametrize("character, clip", CASES)
-def test_twist_no_more_than_the_sources(character, clip, reports, request):
-    _gap(request, character, clip, TWIST_GAPS, "twist goal")
+def test_twist_no_more_than_the_sources(character, clip, reports):
     twist = reports(character, clip)["plausibility"]["twist"]
     over = {joint: (entry["target_max_deg"], entry["source_max_deg"]) for joint, entry in twist.items()
             if entry["excess_max_deg"] > TWIST_EXCESS_DEG}
@@ -138,8 +118,7 @@ def test_pelvis_and_head_follow_the_source(character, clip, reports):
 
 
 @pytest.mark.parametrize("character, clip", CASES)
-def test_hands_and_feet_where_the_sources_are(character, clip, reports, request):
-    _gap(request, character, clip, EFFECTOR_GAPS, "hands/feet goal")
+def test_hands_and_feet_where_the_sources_are(character, clip, reports):
     effectors = reports(character, clip)["plausibility"]["effectors"]
     assert len(effectors) == 4
     for effector, entry in effectors.items():
@@ -151,6 +130,8 @@ def _floor_problems(floor: dict, contact_range, below: float) -> list[str]:
     if floor["lowest_m"] < below:
         problems.append(f"mesh {floor['lowest_m']} m below the floor at frame {floor['lowest_frame']}")
     for side in ("left", "right"):
+        if side not in floor:
+            continue  # no contact to hold to the floor (see test_feet_have_contacts)
         low, high = floor[side]["contact_lowest_min_m"], floor[side]["contact_lowest_max_m"]
         if low < contact_range[0] or high > contact_range[1]:
             problems.append(f"{side} foot's lowest point {low:+.3f} … {high:+.3f} m during contacts")
@@ -162,27 +143,40 @@ FOOTED = [case for case in CASES if case[0] != "vrm1"]
 
 
 @pytest.mark.parametrize("character, clip", FOOTED)
-def test_feet_on_the_floor(character, clip, reports, request):
-    _gap(request, character, clip, FLOOR_GAPS, "floor goal")
+def test_feet_on_the_floor(character, clip, reports):
     problems = _floor_problems(reports(character, clip)["plausibility"]["floor"], CONTACT_RANGE_M, BELOW_FLOOR_M)
     assert not problems, "; ".join(problems)
 
 
+# The debug robot's feet are axis gizmos whose lowest point is an arrow's tip: in the run's right
+# stance the tipped arrow stays 7–10 cm up, so no contact is found for that foot (nothing of it is
+# near the floor). On every other footed case both feet plant.
+UNPLANTED = {("robot", "run", "right")}
+
+
 @pytest.mark.parametrize("character, clip", FOOTED)
-def test_feet_no_longer_float(character, clip, reports):
+def test_feet_have_contacts_and_do_not_slip(character, clip, reports):
+    """The floor goal is not met by finding no contacts: each foot plants, and does not slide while planted."""
     entry = reports(character, clip)
-    # The robot's feet are axis gizmos, boxes around the joints rather than soles.
-    limit = (-0.06, 0.14) if character == "robot" else FLOOR_REACHED_M
-    problems = _floor_problems(entry["plausibility"]["floor"], limit, limit[0])
-    assert not problems, "; ".join(problems)
+    floor = entry["plausibility"]["floor"]
+    for side, slip in entry["foot_slip"].items():
+        assert slip["target_after_mps"] <= SLIP_MPS, (side, slip)
+        if (character, clip, side) in UNPLANTED:
+            assert slip["contact_frames"] == 0 and side not in floor
+            continue
+        assert slip["contact_frames"] >= 1 and floor[side]["contacts"] >= 1, (side, slip)
 
 
-def test_report_warns_when_a_goal_is_missed(reports):
-    """Every broken limit is a WARN line of the report; a clean case has none about twist."""
-    hop = reports("valid", "hop")
-    assert any("r_shoulder: local twist" in warning for warning in hop["warnings"]), hop["warnings"]
-    walk = reports("valid", "walk")
-    assert not any("twist" in warning for warning in walk["warnings"]), walk["warnings"]
+def test_report_warns_when_a_goal_is_missed(sources, characters, tmp_path, reports):
+    """Every broken limit is a WARN line of the report; a case that meets the goals has none.
+
+    Without the footskate cleanup the LOA-1 walk's soles leave the floor during contacts."""
+    result = retarget(sources / "walk", characters["loa1"], tmp_path / "raw", RetargetOptions(report=True, cleanup=False))
+    warnings = result.report["clips"][0]["warnings"]
+    assert any("foot's lowest point" in warning and "during the contact" in warning for warning in warnings), warnings
+    assert any(line.startswith("  WARN ") for line in result.summary_lines())
+    assert reports("valid", "walk")["warnings"] == []
+    assert reports("valid", "hop")["warnings"] == []
 
 
 def test_report_warns_about_a_broken_result(sources, characters, tmp_path):

@@ -27,7 +27,7 @@ from support.tools import require_tool
 REPO = Path(__file__).resolve().parent.parent
 SOURCES = ("pyproject.toml", "README.md", "vrz_cli", "schemas", "samples")
 SAMPLE_FILES = ("bvh/walk_35_01.bvh", "bvh/walk_16_23.bvh", "bvh/walk_16_27.bvh", "gltf/CesiumMan.glb", "gltf/debug_robot.vrm",
-                "maps/CesiumMan.toml", "SOURCES.md", "CMU_mocap_terms.txt", "VRM-Addon-for-Blender_MIT.txt")
+                "maps/CesiumMan.toml", "muscles/hanim_loa2.toml", "SOURCES.md", "CMU_mocap_terms.txt", "VRM-Addon-for-Blender_MIT.txt")
 
 
 @pytest.fixture(scope="module")

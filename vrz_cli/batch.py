@@ -9,7 +9,9 @@
   plain conversion instead: its error is raised, so an existing output or an
   unreadable input is a usage error like in any other step.
 * A JSON-lines manifest records input, outputs, status, frames, seconds,
-  detected convention and error per file. Records are appended as files
+  detected convention and error per file (and ``calibration_frame``, kept or
+  dropped, with ``calibration_frames``, its length, for a file that starts with a
+  calibration segment). Records are appended as files
   finish, so an interrupted run leaves a usable manifest; the final manifest is
   sorted by input and written atomically.
 * Resumable: a file whose outputs exist is skipped unless ``force``. Assets
@@ -35,6 +37,7 @@ import time
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
+from vrz_cli.core.calibration import frames_phrase
 from vrz_cli.errors import UsageError, VrzError
 from vrz_cli.import_bvh import ImportBvhOptions, import_bvh
 
@@ -85,8 +88,11 @@ class BatchSummary:
         for record in self.records:
             if record["status"] == "ok":
                 outputs = ", ".join(record["outputs"])
+                calibration = record.get("calibration_frame")
                 lines.append(f"{record['input']}: {outputs} ({record['frames']} frames, {record['seconds']:.2f} s, "
-                             f"{record['convention'] or 'no preset'})")
+                             f"{record['convention'] or 'no preset'}"
+                             + (f"; calibration {frames_phrase(record.get('calibration_frames', 1))} {calibration})"
+                                if calibration else ")"))
             elif record["status"] == "skipped":
                 lines.append(f"{record['input']}: skipped (output exists; {force_hint} to redo)")
         return lines
@@ -185,6 +191,9 @@ def convert_one(path: str, folder: str, import_options: ImportBvhOptions, glb: b
         result = import_bvh(path_obj, folder_obj, import_options)
         record.update(frames=result.frames, seconds=round(result.seconds, 6), convention=result.convention,
                       outputs=[str(result.asset_path)])
+        if result.calibration_frame:
+            record["calibration_frame"] = result.calibration_frame
+            record["calibration_frames"] = result.calibration_frames
         if glb:
             from vrz_cli.export_gltf import ExportGltfOptions, export_gltf
 

@@ -1,7 +1,7 @@
 """The ``build-graph`` step: a motion graph over every clip of assets that share one skeleton.
 
 Reads every SkelAnimation of the inputs, resamples them to the first
-asset's ``timeCodesPerSecond`` (a CMU-style calibration frame 0 is left
+asset's ``timeCodesPerSecond`` (a CMU-style calibration segment is left
 out), writes a new asset (the first input's skeleton and integument, all
 clips in its motion layer) and stores the graph in its graph layer as a
 ``MotionGraph`` prim (:mod:`vrz_cli.usd.graph_prim`). The graph is built on
@@ -24,6 +24,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from vrz_cli.core import motion
+from vrz_cli.core.calibration import frames_phrase
 from vrz_cli.core.names import unique_names
 from vrz_cli.errors import BadDataError, UsageError
 from vrz_cli.graph import DEFAULT_BLEND_WINDOW, DEFAULT_THRESHOLD, PruneReport, build_motion_graph
@@ -57,8 +58,9 @@ class BuildGraphOptions:
     weighted joint rotation plus s/m × m/s of root velocity); ``blend_window``
     Δt seconds; ``seed`` seeds SR and SD. ``labels`` are (pattern, label)
     pairs matched (shell-style) against clip and asset names; clips without
-    a match are labelled with their name. ``force`` replaces an existing
-    output folder.
+    a match are labelled with their name. ``keep_calibration_frame`` keeps a
+    leading calibration frame (:mod:`vrz_cli.core.calibration`), which is
+    left out by default. ``force`` replaces an existing output folder.
     """
 
     strategy: str = "S0"
@@ -68,6 +70,7 @@ class BuildGraphOptions:
     blend_window: float = DEFAULT_BLEND_WINDOW
     seed: int = 0
     labels: tuple[tuple[str, str], ...] = ()
+    keep_calibration_frame: bool = False
     force: bool = False
 
 
@@ -98,7 +101,7 @@ class BuildGraphResult:
             f"  candidates: {candidates}; {self.merged} proximal duplicates merged",
         ]
         for clip, label, dropped in zip(self.clips, self.labels, self.dropped_frames):
-            lines.append(f"  clip {clip}: label {label}" + (", calibration frame 0 left out" if dropped else ""))
+            lines.append(f"  clip {clip}: label {label}" + (f", calibration {frames_phrase(dropped)} left out" if dropped else ""))
         if self.pruned is not None:
             pruned = self.pruned
             lines.append(
@@ -156,12 +159,13 @@ def build_graph(inputs: Sequence[str | os.PathLike], output: str | os.PathLike,
     taken: set[str] = set()
     for asset, info in zip(assets, infos):
         for name, translations, rotations in asset_clips(asset, info):
-            dropped = motion.calibration_frames(rotations)
+            dropped = 0 if options.keep_calibration_frame else motion.calibration_frames(rotations, info.skeleton.rest_rotations,
+                                                                                        asset.time_codes_per_second)
             translations, rotations = motion.resample(translations[dropped:], rotations[dropped:], asset.time_codes_per_second, rate)
             label = _label_for((name, asset.name), options.labels, used_labels) or name
             unique = unique_names([name], taken)[0]
             if dropped:
-                logger.debug("%s: frame 0 of clip %s is a calibration pose; left out", asset.root_path, name)
+                logger.debug("%s: clip %s starts with a calibration pose (%s); left out", asset.root_path, name, frames_phrase(dropped))
             sources.append((unique, label, translations, rotations))
             dropped_frames.append(dropped)
     unused = [pattern for position, (pattern, _) in enumerate(options.labels) if position not in used_labels]

@@ -76,7 +76,35 @@ def _setup_logging(verbose: int, quiet: bool) -> None:
     package_logger.setLevel(level)
 
 
-@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+class _LazyGroup(click.Group):
+    """A group whose commands in :data:`LAZY_COMMANDS` live in ``vrz_cli.commands`` and load only when run or listed.
+
+    ``vrz --help`` lists them by loading each adapter module; those modules import
+    click and this module only, so listing stays cheap (tests/test_startup.py).
+    """
+
+    def list_commands(self, ctx):
+        return sorted({*super().list_commands(ctx), *LAZY_COMMANDS})
+
+    def get_command(self, ctx, name):
+        command = super().get_command(ctx, name)
+        if command is None and name in LAZY_COMMANDS:
+            module_name, attribute = LAZY_COMMANDS[name].split(":")
+            command = getattr(importlib.import_module(module_name), attribute)
+            self.add_command(command, name)
+        return command
+
+
+# Command name -> "module:attribute" of its click adapter in vrz_cli/commands/.
+LAZY_COMMANDS: dict[str, str] = {
+    "import-osim": "vrz_cli.commands.import_osim:command",
+    "bake-muscles": "vrz_cli.commands.bake_muscles:bake_muscles_command",
+    "map": "vrz_cli.commands.map:map_command",
+    "track": "vrz_cli.commands.track:track_command",
+}
+
+
+@click.group(cls=_LazyGroup, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, prog_name="vrz")
 @click.option("--debug", is_flag=True, help="Show tracebacks for errors.")
 @click.option("-v", "--verbose", count=True, help="More log output (repeat for debug logs).")
@@ -186,6 +214,8 @@ def _mannequin_skin_choices() -> _LibraryChoice:
               default=_options_default("vrz_cli.import_bvh", "ImportBvhOptions", "position_channels"),
               show_default=True, help="Whether position channels replace the OFFSET (real data) or add to it.")
 @click.option("--lenient", is_flag=True, help="Truncate to the complete frames instead of failing on a frame count mismatch.")
+@click.option("--drop-calibration-frame", is_flag=True,
+              help="Leave out a leading calibration frame (CMU's T-pose; reported either way).")
 @click.option("--format", "layer_format", cls=_Option,
               type=_LibraryChoice("vrz_cli.usd.stage", lambda stage: stage.MOTION_LAYER_FORMATS),
               default=_options_default("vrz_cli.import_bvh", "ImportBvhOptions", "layer_format"),
@@ -206,8 +236,9 @@ def _mannequin_skin_choices() -> _LibraryChoice:
 @click.option("--scheduler", help="Dask distributed scheduler address (tcp://HOST:PORT) to run the batch on.")
 @click.option("--manifest", type=click.Path(path_type=Path), help="JSON-lines manifest (default OUTPUT/manifest.jsonl).")
 @click.option("--force", is_flag=True, help="Replace existing outputs instead of skipping them.")
-def import_bvh_command(inputs, output_dir, into_asset, units, scale, up_axis, position_channels, lenient, layer_format,
-                       convention, mapping_file, skin, glb, validate, jobs, scheduler, manifest, force) -> None:
+def import_bvh_command(inputs, output_dir, into_asset, units, scale, up_axis, position_channels, lenient,
+                       drop_calibration_frame, layer_format, convention, mapping_file, skin, glb, validate, jobs, scheduler,
+                       manifest, force) -> None:
     """Import BVH files (or folders of them) as layered USD humanoid assets."""
     from vrz_cli.batch import BatchOptions, run_batch
     from vrz_cli.errors import UsageError
@@ -219,6 +250,7 @@ def import_bvh_command(inputs, output_dir, into_asset, units, scale, up_axis, po
         up_axis=up_axis,
         position_channels=position_channels,
         lenient=lenient,
+        drop_calibration_frame=drop_calibration_frame,
         layer_format=layer_format,
         convention=None if convention == "auto" else convention,
         mapping_file=mapping_file,
@@ -296,6 +328,9 @@ def _lod_ratios(text: str | None) -> tuple[float, ...]:
               default=_options_default("vrz_cli.import_character", "ImportCharacterOptions", "uv"), show_default=True,
               help="auto: xatlas UVs for meshes that have none.")
 @click.option("--fps", "frames_per_second", type=POSITIVE, help="Time-code grid for the clips (default: the keyframes' rate).")
+@click.option("--merge-animations", cls=_Option, type=_LibraryChoice("vrz_cli.io.gltf.animation", lambda animation: animation.MERGE_MODES),
+              default=_options_default("vrz_cli.import_character", "ImportCharacterOptions", "merge_animations"), show_default=True,
+              help="auto: animations on one timeline that drive different nodes become one clip; never; all: one clip.")
 @click.option("--format", "layer_format", cls=_Option,
               type=_LibraryChoice("vrz_cli.usd.stage", lambda stage: stage.MOTION_LAYER_FORMATS),
               default=_options_default("vrz_cli.import_character", "ImportCharacterOptions", "layer_format"),
@@ -307,7 +342,7 @@ def _lod_ratios(text: str | None) -> tuple[float, ...]:
 @click.option("--max-image-pixels", type=click.IntRange(min=1),
               help="Refuse images of more pixels (width × height) than this  [default: 67108864 = 8192 × 8192].")
 def import_character_command(input_path, output, convention, mapping_file, max_texture, lod, uv, frames_per_second,
-                             layer_format, force, allow_outside, max_image_pixels) -> None:
+                             merge_animations, layer_format, force, allow_outside, max_image_pixels) -> None:
     """Import a glTF/GLB/VRM character (skin, meshes, materials, morph targets, clips) as a layered asset."""
     from vrz_cli.import_character import ImportCharacterOptions, import_character
 
@@ -318,6 +353,7 @@ def import_character_command(input_path, output, convention, mapping_file, max_t
         lod=_lod_ratios(lod),
         uv=uv,
         frames_per_second=frames_per_second,
+        merge_animations=merge_animations,
         layer_format=layer_format,
         force=force,
         allow_outside=tuple(allow_outside),
@@ -353,14 +389,21 @@ def export_bvh_command(asset, clip, output, units) -> None:
               help="Mesh: the asset's integument, a generated mannequin, or none.")
 @click.option("--validate/--no-validate", default=None,
               help="Require (or skip) the Khronos glTF-Validator check; default: check when Node and the validator are installed.")
-def export_gltf_command(asset, output, clip, all_clips, skin, validate) -> None:
+@click.option("--compress", cls=_Option, type=_LibraryChoice("vrz_cli.export_gltf", lambda step: step.COMPRESS_CHOICES),
+              default=_options_default("vrz_cli.export_gltf", "ExportGltfOptions", "compress"), show_default=True,
+              help="meshopt: EXT_meshopt_compression (smaller; needs a loader with a meshopt decoder).")
+@click.option("--textures", cls=_Option, type=_LibraryChoice("vrz_cli.export_gltf", lambda step: step.TEXTURE_CHOICES),
+              default=_options_default("vrz_cli.export_gltf", "ExportGltfOptions", "textures"), show_default=True,
+              help="keep: the image format that came in (WebP via EXT_texture_webp); png or webp: every texture so.")
+def export_gltf_command(asset, output, clip, all_clips, skin, validate, compress, textures) -> None:
     """Export an asset as a binary glTF 2.0 (GLB) with skin and animations."""
     from vrz_cli.errors import UsageError
     from vrz_cli.export_gltf import ExportGltfOptions, export_gltf
 
     if clip and all_clips:
         raise UsageError("give --clip or --all-clips, not both")
-    result = export_gltf(asset, output, ExportGltfOptions(clip=clip, skin=skin, validate=validate))
+    result = export_gltf(asset, output, ExportGltfOptions(clip=clip, skin=skin, validate=validate, compress=compress,
+                                                          textures=textures))
     click.echo(f"{output}: {result.joints} joints, {result.vertices} vertices, {result.animations} animations"
                + (f", validator: {result.validator_errors} errors, {result.validator_warnings} warnings"
                   if result.validator_errors is not None else ""))
@@ -378,9 +421,11 @@ def export_gltf_command(asset, output, clip, all_clips, skin, validate) -> None:
 @click.option("--ground-height", type=FINITE, help="Source ground height in metres (default: lowest foot in the first frames).")
 @click.option("--no-cleanup", is_flag=True, help="Skip footskate cleanup.")
 @click.option("--report", is_flag=True, help="Print the measurements and write OUT/retarget-report.json.")
+@click.option("--keep-calibration-frame", is_flag=True, help="Retarget a leading calibration frame too (CMU's T-pose; left out by default).")
 @click.option("-o", "--output", required=True, type=click.Path(path_type=Path))
 @click.option("--force", is_flag=True)
-def retarget_command(source, target, mapping_file, clip, all_clips, ground_height, no_cleanup, report, output, force) -> None:
+def retarget_command(source, target, mapping_file, clip, all_clips, ground_height, no_cleanup, report, keep_calibration_frame,
+                     output, force) -> None:
     """Retarget clips of SOURCE onto the skeleton of --to; OUT is the target asset with the new clips."""
     from vrz_cli.errors import UsageError
     from vrz_cli.retarget import RetargetOptions, retarget
@@ -389,7 +434,8 @@ def retarget_command(source, target, mapping_file, clip, all_clips, ground_heigh
         raise UsageError("give --clip or --all-clips, not both")
     result = retarget(source, target, output, RetargetOptions(clip=clip, all_clips=all_clips, mapping_file=mapping_file,
                                                               ground_height=ground_height, cleanup=not no_cleanup,
-                                                              report=report, force=force))
+                                                              report=report, keep_calibration_frame=keep_calibration_frame,
+                                                              force=force))
     _echo_lines(result.summary_lines())
 
 
@@ -400,11 +446,13 @@ def retarget_command(source, target, mapping_file, clip, all_clips, ground_heigh
 @click.option("--allow-outside", "allow_outside", multiple=True, metavar="PATH",
               type=click.Path(exists=True, file_okay=False, path_type=Path),
               help="Also let glTF buffer and image URIs point into this folder (repeatable).")
-def validate_command(paths, as_json, allow_outside) -> None:
-    """Validate assets, USD files and glTF/GLB files; exit 1 on errors."""
+@click.option("--motion", is_flag=True, help="Also check every clip's poses: twist limits, joint speed, feet on the floor, T-pose frame.")
+@click.option("--strict", is_flag=True, help="Exit 1 on warnings too (by default only errors fail).")
+def validate_command(paths, as_json, allow_outside, motion, strict) -> None:
+    """Validate assets, USD files and glTF/GLB files; exit 1 on errors (with --strict, on warnings too)."""
     from vrz_cli.validate import validate
 
-    result = validate(paths, allow_outside=allow_outside)
+    result = validate(paths, allow_outside=allow_outside, motion=motion, strict=strict)
     for line in result.error_lines():  # paths that could not be opened: one line each, the rest still checked
         click.echo(f"vrz validate: error: {line}", err=True)
     if as_json:
@@ -569,9 +617,11 @@ def _seconds(text: str) -> float:
               show_default=True, help="Seed of SR and SD.")
 @click.option("--label", "labels", multiple=True, metavar="CLIP=LABEL",
               help="Style label for clips or assets matching CLIP (shell pattern); repeatable. Default: the clip name.")
+@click.option("--keep-calibration-frame", is_flag=True, help="Keep a leading calibration frame (CMU's T-pose; left out by default).")
 @click.option("-o", "--output", required=True, type=click.Path(path_type=Path), help="The new graph asset folder.")
 @click.option("--force", is_flag=True, help="Replace an existing output folder.")
-def build_graph_command(assets, strategy, cycle, max_edges, threshold, blend, seed, labels, output, force) -> None:
+def build_graph_command(assets, strategy, cycle, max_edges, threshold, blend, seed, labels, keep_calibration_frame, output,
+                        force) -> None:
     """Build a motion graph over every clip of ASSETS (one skeleton) into a new asset."""
     from vrz_cli.errors import UsageError
     from vrz_cli.build_graph import BuildGraphOptions, build_graph
@@ -583,7 +633,7 @@ def build_graph_command(assets, strategy, cycle, max_edges, threshold, blend, se
             raise UsageError(f"--label must be CLIP=LABEL, got {text!r}")
         pairs.append((pattern, label))
     options = BuildGraphOptions(strategy=strategy.upper(), cycle=cycle, max_edges=max_edges, blend_window=_seconds(blend),
-                                seed=seed, labels=tuple(pairs), force=force,
+                                seed=seed, labels=tuple(pairs), keep_calibration_frame=keep_calibration_frame, force=force,
                                 **({} if threshold is None else {"threshold": threshold}))
     result = build_graph(assets, output, options)
     for line in result.summary_lines():
@@ -667,11 +717,15 @@ def graph_eval_command(graph_assets, extent, resolution, tolerance, target_error
 @click.option("-o", "--output", "output_dir", cls=_Option, type=click.Path(path_type=Path), show_default=True,
               default=_Deferred("vrz_cli.demo", lambda demo: Path(_parameter_default(demo.run_demo, "output_dir"))))
 @click.option("--no-validate", is_flag=True, help="Skip the validators.")
-def demo_command(output_dir, no_validate) -> None:
+@click.option("--keep-calibration-frame", is_flag=True, help="Keep the CMU samples' leading T-pose frame (dropped by default).")
+@click.option("--pictures", "pictures", type=click.Path(path_type=Path, file_okay=False), default=None,
+              help="Also draw every GLB as a PNG in this folder (three.js in headless Chromium; replaces PNGs of the same names).")
+def demo_command(output_dir, no_validate, keep_calibration_frame, pictures) -> None:
     """Run the main job on the bundled sample and print what it made."""
     from vrz_cli.demo import run_demo
 
-    report = run_demo(output_dir, validate=not no_validate)
+    report = run_demo(output_dir, validate=not no_validate, keep_calibration_frame=keep_calibration_frame,
+                      pictures=pictures)
     _echo_lines(report.summary_lines())
     if report.failed:
         sys.exit(1)

@@ -6,7 +6,12 @@ round-trips it back to BVH, imports the bundled glTF character (Cesium Man:
 skin, texture, clips) with two levels of detail and exports it back to GLB,
 writes an H-Anim LOA-1 reference skeleton, and validates every asset. Each
 step reports what it wrote. Last, it builds a motion graph over two more
-sample walks and synthesises a walk to a goal on it.
+sample walks and synthesises a walk to a goal on it. Two figures speak: the
+walking mannequin on a generated head, and the bundled VALID character with
+its own Rocketbox viseme morphs. With ``pictures`` every GLB is also drawn as a
+PNG (three.js in headless Chromium, :mod:`vrz_cli.io.gltf.pictures`). The CMU samples' leading
+calibration segment (a T-pose, :mod:`vrz_cli.core.calibration`) is dropped at
+import unless ``keep_calibration_frame``, so no output starts with a T-pose.
 
 The samples are package data (``vrz_cli.samples``, from ``samples/`` of the
 source tree), so an installed wheel runs the demo on its own. Each GLB is
@@ -110,7 +115,8 @@ def _prepare_output(output_dir: Path) -> None:
     (output_dir / DEMO_MARKER).write_text("written by vrz demo; the next vrz demo may replace this folder\n", encoding="utf-8")
 
 
-def run_demo(output_dir: str | os.PathLike = "out/demo", *, validate: bool = True) -> DemoReport:
+def run_demo(output_dir: str | os.PathLike = "out/demo", *, validate: bool = True,
+             keep_calibration_frame: bool = False, pictures: str | os.PathLike | None = None) -> DemoReport:
     from vrz_cli.export_bvh import ExportBvhOptions, export_bvh
     from vrz_cli.import_bvh import ImportBvhOptions, import_bvh
     from vrz_cli.import_character import ImportCharacterOptions, import_character
@@ -120,10 +126,16 @@ def run_demo(output_dir: str | os.PathLike = "out/demo", *, validate: bool = Tru
     sample = samples_dir() / "bvh" / "walk_35_01.bvh"
     if not sample.is_file():
         raise VrzError("bundled sample is missing", where=sample)
+    if pictures is not None:
+        from vrz_cli.io.gltf.pictures import pictures_unavailable
+
+        problem = pictures_unavailable()  # before the work, not after it
+        if problem is not None:
+            raise problem
     _prepare_output(output_dir)
     report = DemoReport()
 
-    imported = import_bvh(sample, output_dir, ImportBvhOptions(skin="smooth"))
+    imported = import_bvh(sample, output_dir, ImportBvhOptions(skin="smooth", drop_calibration_frame=not keep_calibration_frame))
     report.outputs.append(imported.asset_path)
     report.lines.append(
         f"imported {sample.name}: {imported.asset_path} ({imported.frames} frames at {imported.frames_per_second:g} fps, "
@@ -147,7 +159,8 @@ def run_demo(output_dir: str | os.PathLike = "out/demo", *, validate: bool = Tru
     lod_text = ", ".join(f"{level.name} {level.triangles} triangles, Hausdorff {level.hausdorff:.3g} m" for level in character.lods)
     report.lines.append(
         f"imported {character_sample.name}: {character.asset_path} ({character.joints} joints, {character.vertices} vertices, "
-        f"{character.textures} texture, {len(character.clips)} clips at {character.frames_per_second:g} fps; {lod_text})"
+        f"{character.textures} texture, {len(character.clips)} clips at {character.frames_per_second:g} fps"
+        + "".join(f" ({clip}: {count} animations merged)" for clip, count in character.merged) + f"; {lod_text})"
     )
     character_glb = output_dir / "CesiumMan.glb"
     character_export, validator = _export_glb(report, character.asset_path, character_glb, validate)
@@ -158,24 +171,30 @@ def run_demo(output_dir: str | os.PathLike = "out/demo", *, validate: bool = Tru
     reference = hanim_skeleton(output_dir / "hanim_loa1", HanimSkeletonOptions(loa=1))
     report.outputs.append(reference.asset_path)
     report.lines.append(f"wrote H-Anim LOA-1 reference skeleton {reference.asset_path} ({reference.joints} joints, {reference.sites} sites)")
-    _retarget_step(report, imported.asset_path, reference.asset_path, output_dir / "walk_on_hanim_loa1", validate)
+    _retarget_step(report, imported.asset_path, reference.asset_path, output_dir / "walk_on_hanim_loa1", validate,
+                   keep_calibration_frame)
     robot = import_character(samples_dir() / "gltf" / "debug_robot.vrm", output_dir / "debug_robot", ImportCharacterOptions())
     report.outputs.append(robot.asset_path)
     report.lines.append(f"imported debug_robot.vrm: {robot.asset_path} ({robot.joints} joints, naming {robot.convention})")
-    _retarget_step(report, imported.asset_path, robot.asset_path, output_dir / "walk_on_debug_robot", validate)
+    _retarget_step(report, imported.asset_path, robot.asset_path, output_dir / "walk_on_debug_robot", validate,
+                   keep_calibration_frame)
     _speak(report, imported.asset_path, output_dir, validate)
+    _speak_character(report, output_dir, validate)
     if validate:
         for path in (imported.asset_path, character.asset_path, reference.asset_path):
             report.add_validation(path)
-    _motion_graph_step(output_dir, report, validate)
+    _motion_graph_step(output_dir, report, validate, keep_calibration_frame)
+    if pictures is not None:
+        _picture_step(report, Path(pictures))
     return report
 
 
-def _retarget_step(report: DemoReport, source: Path, target: Path, out: Path, validate: bool) -> None:
+def _retarget_step(report: DemoReport, source: Path, target: Path, out: Path, validate: bool,
+                   keep_calibration_frame: bool = False) -> None:
     """The sample walk onto another humanoid (other proportions, rest pose and joints), feet cleaned, as GLB."""
     from vrz_cli.retarget import RetargetOptions, retarget
 
-    result = retarget(source.parent, target.parent, out, RetargetOptions(report=True))
+    result = retarget(source.parent, target.parent, out, RetargetOptions(report=True, keep_calibration_frame=keep_calibration_frame))
     clip = result.report["clips"][0]
     slips = ", ".join(f"{side} {slip['target_before_mps']:.3f} → {slip['target_after_mps']:.3f} m/s"
                       for side, slip in sorted(clip["foot_slip"].items()))
@@ -187,7 +206,7 @@ def _retarget_step(report: DemoReport, source: Path, target: Path, out: Path, va
     report.lines.append(f"exported {glb} ({exported.joints} joints, {exported.vertices} vertices{validator})")
 
 
-def _motion_graph_step(output_dir: Path, report: DemoReport, validate: bool) -> None:
+def _motion_graph_step(output_dir: Path, report: DemoReport, validate: bool, keep_calibration_frame: bool = False) -> None:
     """Two sample walks of one subject into one asset, a motion graph over them, a synthesised walk to a goal, its GLB."""
     from vrz_cli.build_graph import BuildGraphOptions, build_graph
     from vrz_cli.synth import SynthOptions, synth
@@ -197,11 +216,12 @@ def _motion_graph_step(output_dir: Path, report: DemoReport, validate: bool) -> 
     for walk in walks:
         if not walk.is_file():
             raise VrzError("bundled sample is missing", where=walk)
-    library = import_bvh(walks[0], output_dir, ImportBvhOptions(skin="smooth"))
-    added = add_bvh_clip(walks[1], library.asset_path, ImportBvhOptions())
+    library = import_bvh(walks[0], output_dir, ImportBvhOptions(skin="smooth", drop_calibration_frame=not keep_calibration_frame))
+    added = add_bvh_clip(walks[1], library.asset_path, ImportBvhOptions(drop_calibration_frame=not keep_calibration_frame))
     report.lines.append(f"imported {walks[0].name} and {walks[1].name} into {library.asset_path} (clips {library.clip}, {added.clip})")
     graph = build_graph([library.asset_path.parent], output_dir / "walk_graph",
-                        BuildGraphOptions(strategy="S0", cycle=True, labels=(("*", "walk"),)))
+                        BuildGraphOptions(strategy="S0", cycle=True, labels=(("*", "walk"),),
+                                          keep_calibration_frame=keep_calibration_frame))
     report.outputs.append(graph.asset_path)
     report.lines.append(f"built motion graph {graph.asset_path} (S0+SC: {graph.nodes} nodes, {graph.edges} edges, "
                         f"{graph.transitions} transitions over {graph.clip_seconds:.2f} s of walking)")
@@ -243,3 +263,43 @@ def _speak(report: DemoReport, walk_asset: Path, output_dir: Path, validate: boo
                         f" {exported.animations} animation{validator})")
     if validate:
         report.add_validation(speaking.asset_path)
+
+
+# The bundled character with viseme morphs of its own (Rocketbox names, MIT): see samples/SOURCES.md.
+CHARACTER_SAMPLE = "Asian_F_1_Casual.glb"
+CHARACTER_SENTENCE = "Hello! I speak with my own face, and you can watch my lips."
+
+
+def _speak_character(report: DemoReport, output_dir: Path, validate: bool) -> None:
+    """The bundled VALID character says :data:`CHARACTER_SENTENCE` with its own viseme morphs: USD, WAV and GLB."""
+    from vrz_cli.import_character import ImportCharacterOptions, import_character
+    from vrz_cli.speech_sync import SpeechSyncOptions, speech_sync
+
+    sample = samples_dir() / "gltf" / CHARACTER_SAMPLE
+    if not sample.is_file():
+        raise VrzError("bundled character sample is missing", where=sample)
+    character = import_character(sample, output_dir / "valid_character", ImportCharacterOptions())
+    report.outputs.append(character.asset_path)
+    speaking = speech_sync(character.asset_path, output_dir / "valid_speaking", SpeechSyncOptions(text=CHARACTER_SENTENCE))
+    report.outputs += [speaking.asset_path, speaking.audio_path]
+    faces = ", ".join(mesh.rsplit("/", 1)[-1] for mesh in speaking.meshes)
+    report.lines.append(
+        f"made {sample.stem} say {CHARACTER_SENTENCE!r} with its own visemes: {speaking.asset_path} ({speaking.phones}"
+        f" phones, {speaking.duration_seconds:.2f} s of audio, {speaking.frames} frames on {faces})"
+    )
+    glb_path = output_dir / f"{speaking.asset_path.stem}.glb"
+    exported, validator = _export_glb(report, speaking.asset_path, glb_path, validate)
+    report.lines.append(f"exported {glb_path} ({exported.vertices} vertices, {exported.morph_targets} morph targets,"
+                        f" {exported.animations} animation{validator})")
+    if validate:
+        report.add_validation(speaking.asset_path)
+
+
+def _picture_step(report: DemoReport, folder: Path) -> None:
+    """A PNG of every GLB the demo wrote (and a close-up of each speaking face) in ``folder``."""
+    from vrz_cli.io.gltf.pictures import demo_picture_jobs, render_pictures
+
+    jobs = demo_picture_jobs([path for path in report.outputs if path.suffix == ".glb"], folder)
+    render_pictures(jobs)
+    for job in jobs:
+        report.lines.append(f"pictured {job.glb.name}: {job.output}")

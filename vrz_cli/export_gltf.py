@@ -9,10 +9,16 @@
   sharing the vertex accessors. Blend shapes become morph targets (POSITION
   and NORMAL deltas, ``extras.targetNames`` with the source names, default
   ``weights``). UsdPreviewSurface materials become metallic-roughness
-  materials with their textures embedded (PNG and JPEG as they are in the
-  asset), ``KHR_texture_transform`` and ``KHR_materials_unlit`` where the
-  asset recorded them. USD's ``st`` (origin bottom left) becomes glTF UVs
-  ``(s, 1 - t)``.
+  materials with their textures embedded as ``textures`` says (``keep``: the
+  format that came in, WebP through ``EXT_texture_webp``; ``png``; ``webp``;
+  see :func:`vrz_cli.io.textures.gltf_image`), ``KHR_texture_transform`` and
+  ``KHR_materials_unlit`` where the asset recorded them. USD's ``st`` (origin
+  bottom left) becomes glTF UVs ``(s, 1 - t)``. A mesh whose material has a
+  normal map gets MikkTSpace ``TANGENT`` values (:mod:`vrz_cli.core.tangents`).
+* ``compress="meshopt"`` compresses the geometry and animation buffer views
+  with ``EXT_meshopt_compression`` (lossless, required by the file;
+  :func:`vrz_cli.io.gltf.meshopt.compress_document`); ``"none"``, the default,
+  writes plain buffer views every glTF loader reads.
 * Each SkelAnimation becomes a glTF animation with LINEAR translation and
   rotation channels per joint (and scale where it is not 1) plus a
   ``weights`` channel per mesh whose blend shapes it drives; input times are
@@ -50,8 +56,11 @@ import numpy as np
 
 from vrz_cli.core import quat
 from vrz_cli.core.mesh import SkinnedMesh
+from vrz_cli.core.tangents import mesh_with_tangents
 from vrz_cli.errors import BadDataError, UsageError, ValidationError
 from vrz_cli.io.atomic import atomic_output, check_output_file, output_lock
+from vrz_cli.io.gltf.meshopt import COMPRESSION_CHOICES
+from vrz_cli.io.textures import TEXTURE_MODES
 from vrz_cli.io.gltf.write import ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER, GltfBuilder
 from vrz_cli.usd.character import speech_audio_sources, stage_units
 from vrz_cli.usd.integument import bound_meshes, lod_variant_prims, lod_variant_selected, lod_variants
@@ -63,6 +72,9 @@ from vrz_cli.core.mannequin import DEFAULT_SKIN_MODE, SKIN_MODES
 
 # ExportGltfOptions.skin: the asset's own meshes, a regenerated mannequin (its default mode first), or none.
 SKIN_CHOICES = ("asset", *sorted(SKIN_MODES, key=lambda mode: mode != DEFAULT_SKIN_MODE), "none")
+# ExportGltfOptions.compress and .textures.
+COMPRESS_CHOICES = COMPRESSION_CHOICES
+TEXTURE_CHOICES = TEXTURE_MODES
 
 
 @dataclass(frozen=True)
@@ -72,12 +84,16 @@ class ExportGltfOptions:
     regenerates the mannequin in that mode, "none" writes the skeleton only.
     ``validate``: run the Khronos glTF-Validator on the result (None: when it
     is installed; True: require it; False: never). ``lods``: also write every
-    other variant of the ``lod`` variant set as its own GLB."""
+    other variant of the ``lod`` variant set as its own GLB. ``compress``:
+    "none" or "meshopt" (EXT_meshopt_compression). ``textures``: "keep" (the
+    format that came in), "png" or "webp"."""
 
     clip: str | None = None
     skin: str = "asset"
     validate: bool | None = None
     lods: bool = True
+    compress: str = "none"
+    textures: str = "keep"
 
 
 @dataclass(frozen=True)
@@ -112,10 +128,14 @@ class _CharacterBuilder(GltfBuilder):
     """The GLB builder plus what characters need: images of any stored format and full material objects."""
 
     def add_image(self, image_bytes: bytes, mime_type: str, name: str | None = None) -> int:
+        from vrz_cli.io.textures import sniff_mime_type
+
         if mime_type == "image/png":
             return self.add_image_png(image_bytes, name=name)
-        if mime_type != "image/jpeg" or not bytes(image_bytes).startswith(b"\xff\xd8\xff"):
-            raise BadDataError(f"image {name!r} must be PNG or JPEG data to embed, got {mime_type!r}")
+        if mime_type not in ("image/jpeg", "image/webp") or sniff_mime_type(image_bytes) != mime_type:
+            raise BadDataError(f"image {name!r} must be PNG, JPEG or WebP data to embed, got {mime_type!r}")
+        if mime_type == "image/webp":
+            self.use_extension("EXT_texture_webp", required=True)
         image: dict = {"bufferView": self.add_buffer_view(bytes(image_bytes)), "mimeType": mime_type}
         if name is not None:
             image["name"] = name
@@ -143,14 +163,16 @@ def _skin_meshes(asset: Asset, skel_prim, skeleton, skin: str) -> list[SkinnedMe
     return [build_mannequin(skeleton, mode=skin, tips=end_sites(asset.stage, skel_prim, skeleton))]
 
 
-def _add_mesh(builder: GltfBuilder, mesh: SkinnedMesh, material: int | list[int]) -> int:
-    """Accessors and a glTF mesh for ``mesh``; ``material`` is one index or one per material slot."""
+def _add_mesh(builder: GltfBuilder, mesh: SkinnedMesh, material: int | list[int], tangents: np.ndarray | None = None) -> int:
+    """Accessors and a glTF mesh for ``mesh``; ``material`` is one index or one per material slot; ``tangents`` (V, 4) or None."""
     attributes = {
         "POSITION": builder.add_accessor(mesh.points.astype(np.float32), target=ARRAY_BUFFER),
     }
     if mesh.normals is not None:
         normals = mesh.normals / np.maximum(np.linalg.norm(mesh.normals, axis=1, keepdims=True), 1e-12)
         attributes["NORMAL"] = builder.add_accessor(normals.astype(np.float32), target=ARRAY_BUFFER)
+    if tangents is not None:
+        attributes["TANGENT"] = builder.add_accessor(tangents.astype(np.float32), target=ARRAY_BUFFER)
     uv_sets = [mesh.uvs, *mesh.extra_uvs] if mesh.uvs is not None else []
     for set_index, uv_values in enumerate(uv_sets):
         # USD's st has its origin bottom left, glTF's texture coordinates top left.
@@ -237,23 +259,24 @@ _WRAP_CODES = {"repeat": 10497, "mirror": 33648, "clamp": 33071}
 class _MaterialWriter:
     """glTF materials, textures, images and samplers from MaterialData, each written once."""
 
-    def __init__(self, builder: _CharacterBuilder) -> None:
+    def __init__(self, builder: _CharacterBuilder, textures: str = "keep") -> None:
         self.builder = builder
+        self.texture_mode = textures
         self.materials: dict[str, int] = {}
         self.images: dict[str, int] = {}
         self.samplers: dict[tuple[str, str], int] = {}
         self.textures: dict[tuple[int, int], int] = {}
 
-    def texture_info(self, texture, extensions_used: set[str]) -> dict:
-        from vrz_cli.io.textures import sniff_mime_type
+    def texture_info(self, texture, extensions_used: set[str], color_space: str = "raw") -> dict:
+        from vrz_cli.io.textures import gltf_image
 
         path = texture.resolved_path
         if path is None or not Path(path).is_file():
             raise BadDataError(f"texture file {texture.file!r} is missing", where=str(path or texture.file))
         key = str(Path(path).resolve())
         if key not in self.images:
-            data = Path(path).read_bytes()
-            self.images[key] = self.builder.add_image(data, sniff_mime_type(data) or "", name=Path(path).stem)
+            data, mime = gltf_image(path, self.texture_mode, color_space=color_space)
+            self.images[key] = self.builder.add_image(data, mime, name=Path(path).stem)
         wraps = (texture.wrap_s, texture.wrap_t)
         if wraps not in self.samplers:
             self.samplers[wraps] = self.builder.add_texture_sampler(wrap_s=_WRAP_CODES.get(wraps[0], 10497),
@@ -261,6 +284,9 @@ class _MaterialWriter:
         texture_key = (self.images[key], self.samplers[wraps])
         if texture_key not in self.textures:
             self.textures[texture_key] = self.builder.add_texture(texture_key[0], sampler=texture_key[1])
+            if self.builder.image_mime_type(texture_key[0]) == "image/webp":
+                # A WebP image is the texture's source only through the extension.
+                self.builder.set_texture_source_extension(self.textures[texture_key], "EXT_texture_webp")
         info: dict = {"index": self.textures[texture_key]}
         if texture.texcoord:
             info["texCoord"] = int(texture.texcoord)
@@ -286,7 +312,7 @@ class _MaterialWriter:
             "roughnessFactor": float(data.roughness_factor),
         }
         if data.base_color_texture is not None:
-            pbr["baseColorTexture"] = self.texture_info(data.base_color_texture, extensions_used)
+            pbr["baseColorTexture"] = self.texture_info(data.base_color_texture, extensions_used, "srgb")
         if data.metallic_roughness_texture is not None:
             pbr["metallicRoughnessTexture"] = self.texture_info(data.metallic_roughness_texture, extensions_used)
         material: dict = {"name": data.name, "pbrMetallicRoughness": pbr}
@@ -299,7 +325,7 @@ class _MaterialWriter:
             if data.occlusion_strength != 1.0:
                 material["occlusionTexture"]["strength"] = float(data.occlusion_strength)
         if data.emissive_texture is not None:
-            material["emissiveTexture"] = self.texture_info(data.emissive_texture, extensions_used)
+            material["emissiveTexture"] = self.texture_info(data.emissive_texture, extensions_used, "srgb")
         if any(data.emissive_factor):
             material["emissiveFactor"] = [float(v) for v in data.emissive_factor]
         if data.alpha_mode != "OPAQUE":
@@ -319,6 +345,10 @@ def export_gltf(asset_path: str | os.PathLike, output: str | os.PathLike, option
     """Write the asset as a GLB at ``output`` (plus one GLB per other LOD variant when ``options.lods``)."""
     from vrz_cli.io.gltf.validator import should_validate
 
+    if options.compress not in COMPRESSION_CHOICES:
+        raise UsageError(f"compress must be one of {COMPRESSION_CHOICES!r}, got {options.compress!r}", parameters=("compress",))
+    if options.textures not in TEXTURE_MODES:
+        raise UsageError(f"textures must be one of {TEXTURE_MODES!r}, got {options.textures!r}", parameters=("textures",))
     output = Path(output)
     # Decided before anything is written: a required but missing validator writes nothing.
     options = replace(options, validate=should_validate(options.validate))
@@ -397,7 +427,7 @@ def _export_one(asset: Asset, output: Path, options: ExportGltfOptions,
                             name=skel_prim.GetName())
 
     meshes = _skin_meshes(asset, skel_prim, skeleton, options.skin)
-    materials = _MaterialWriter(builder)
+    materials = _MaterialWriter(builder, options.textures)
     vertex_count = triangle_count = morph_count = 0
     mesh_nodes: list[tuple[int, SkinnedMesh]] = []
     for mesh in meshes:
@@ -412,15 +442,29 @@ def _export_one(asset: Asset, output: Path, options: ExportGltfOptions,
             )
         scaled = replace(mesh, points=mesh.points * meters_per_unit,
                          blend_shapes=None if mesh.blend_shapes is None else mesh.blend_shapes.scaled(meters_per_unit))
-        mesh_index = _add_mesh(builder, scaled, material)
+        scaled, tangents = mesh_with_tangents(scaled)
+        mesh_index = _add_mesh(builder, scaled, material, tangents)
         node = builder.add_node(name=mesh.name, mesh=mesh_index, skin=skin)
         scene_nodes.append(node)
         mesh_nodes.append((node, mesh))
-        vertex_count += len(mesh.points)
+        # As written: vertices on UV mirror lines of normal-mapped meshes are split for their tangents.
+        vertex_count += len(scaled.points)
         triangle_count += len(mesh.triangles)
         morph_count += mesh.blend_shape_count
 
-    animation_count = _add_animations(builder, asset, skeleton, joint_nodes, meters_per_unit, options.clip, mesh_nodes)
+    from vrz_cli.io.gltf.muscles import add_muscle_nodes
+    from vrz_cli.usd.muscle_bake import read_baked_meshes
+
+    # Baked muscles (vrz bake-muscles) are in skel space: beside the skeleton roots, under the Z-up node if any.
+    # They are written with any skin (skin="none" shows them on the bare skeleton).
+    baked = read_baked_meshes(asset.stage, asset.default_prim.GetPath().AppendChild("Musculature"))
+    muscle_nodes = add_muscle_nodes(builder, baked, meters_per_unit)
+    if muscle_nodes and up_axis == "Z":
+        builder.add_children(scene_nodes[0], [node for node, _ in muscle_nodes])
+    else:
+        scene_nodes.extend(node for node, _ in muscle_nodes)
+    animation_count = _add_animations(builder, asset, skeleton, joint_nodes, meters_per_unit, options.clip, mesh_nodes,
+                                      muscle_nodes)
     builder.add_scene(scene_nodes, name=asset.default_prim.GetName())
     check_output_file(output, protected)
     audio = _speech_audio(asset, output, protected)
@@ -430,7 +474,7 @@ def _export_one(asset: Asset, output: Path, options: ExportGltfOptions,
     # The validator reads the temporary file: a GLB with errors never replaces the previous one.
     with atomic_output(output) as temporary:
         with open(temporary, "wb") as stream:
-            stream.write(builder.to_glb())
+            stream.write(builder.to_glb(compress=options.compress))
             stream.flush()
             os.fsync(stream.fileno())
         if options.validate:
@@ -471,7 +515,7 @@ def _speech_audio(asset: Asset, output: Path, protected: frozenset[Path] = froze
 
 
 def _add_animations(builder: GltfBuilder, asset: Asset, skeleton, joint_nodes, meters_per_unit: float, clip: str | None,
-                    mesh_nodes: Sequence[tuple[int, SkinnedMesh]] = ()) -> int:
+                    mesh_nodes: Sequence[tuple[int, SkinnedMesh]] = (), muscle_nodes: Sequence = ()) -> int:
     clips = find_animations(asset.stage)
     if clip is not None:
         clips = [prim for prim in clips if prim.GetName() == clip]
@@ -499,6 +543,11 @@ def _add_animations(builder: GltfBuilder, asset: Asset, skeleton, joint_nodes, m
             channels.append(builder.add_sampler_channel(times, rotations[:, index], node, "rotation"))
             if scales is not None:
                 channels.append(builder.add_sampler_channel(times, scales[:, index], node, "scale"))
+        if muscle_nodes:
+            from vrz_cli.io.gltf.muscles import muscle_channels
+
+            channels += muscle_channels(builder, muscle_nodes, prim.GetName(), float(animation["times"][0]),
+                                        time_codes_per_second, meters_per_unit)
         tokens, weights = blend_shape_weights(prim, animation["times"]) if mesh_nodes else ([], None)
         if weights is not None:
             column_of = {token: column for column, token in enumerate(tokens)}

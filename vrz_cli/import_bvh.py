@@ -23,6 +23,7 @@ from typing import Literal
 import numpy as np
 
 from vrz_cli.core import quat
+from vrz_cli.core.calibration import check_leading_frame, frames_phrase
 from vrz_cli.core.motion import skeleton_mismatch
 from vrz_cli.core.limits import check_frame_rate
 from vrz_cli.core.skeleton import Skeleton
@@ -31,6 +32,7 @@ from vrz_cli.errors import BadDataError, UsageError
 from vrz_cli.io import bvh as bvh_codec
 from vrz_cli.usd import motion as usd_motion
 from vrz_cli.hanim.naming import resolve_naming
+from vrz_cli.hanim.recognise import with_structure
 from vrz_cli.core.mannequin import DEFAULT_SKIN_MODE
 from vrz_cli.usd.integument import write_mannequin_layer
 from vrz_cli.usd.skel import SKELETON_PRIM, read_skeleton
@@ -53,7 +55,9 @@ class ImportBvhOptions:
     ``scale``: metres per file unit, overriding ``units``. ``up_axis``: Y keeps
     the BVH's Y-up frame, Z rotates it +90° about X. ``layer_format``: usda,
     usdc or auto (crate above ~50k joint samples). ``skin``: the mannequin's
-    skinning mode, or None for no mannequin.
+    skinning mode, or None for no mannequin. ``drop_calibration_frame``:
+    leave out a leading calibration frame (CMU's T-pose,
+    :mod:`vrz_cli.core.calibration`); it is detected and reported either way.
     """
 
     units: str | None = None
@@ -66,6 +70,7 @@ class ImportBvhOptions:
     mapping_file: str | None = None
     skin: str | None = DEFAULT_SKIN_MODE
     clip_name: str | None = None
+    drop_calibration_frame: bool = False
     force: bool = False
 
 
@@ -74,7 +79,9 @@ class ImportResult:
     """One imported clip: ``asset_path`` (root layer), clip name, ``frames`` at
     ``frames_per_second`` (``seconds`` long), the naming ``convention`` ("" for
     none), the source's metres per unit and unit name; ``added``: the clip was
-    added to an existing asset (:func:`add_bvh_clip`)."""
+    added to an existing asset (:func:`add_bvh_clip`); ``calibration_frame``:
+    ``"kept"`` or ``"dropped"`` when the file starts with a calibration segment, else ``""``;
+    ``calibration_frames``: that segment's length (frames 0 … n − 1), else 0."""
 
     asset_path: Path
     clip: str
@@ -85,12 +92,16 @@ class ImportResult:
     meters_per_unit_source: float
     unit: str
     added: bool = False
+    calibration_frame: str = ""
+    calibration_frames: int = 0
 
     def summary_lines(self) -> list[str]:
+        calibration = (f"; calibration {frames_phrase(self.calibration_frames)} {self.calibration_frame}"
+                       if self.calibration_frame else "")
         if self.added:
-            return [f"{self.asset_path}: added clip {self.clip} ({self.frames} frames, {self.seconds:.2f} s)"]
+            return [f"{self.asset_path}: added clip {self.clip} ({self.frames} frames, {self.seconds:.2f} s{calibration})"]
         return [f"{self.asset_path}: clip {self.clip} ({self.frames} frames, {self.seconds:.2f} s, "
-                f"{self.convention or 'no preset'})"]
+                f"{self.convention or 'no preset'}{calibration})"]
 
 
 @dataclass(frozen=True)
@@ -187,6 +198,22 @@ def _check_lengths(bvh_file, scale: float, rest_translations: np.ndarray, local_
                                where=bvh_file.source, line=bvh_file.motion_line + int(bad[0]))
 
 
+def _calibration(path: Path, motion: ConvertedMotion, options: ImportBvhOptions) -> tuple[ConvertedMotion, str, int]:
+    """The motion without a leading calibration segment when ``drop_calibration_frame``; "kept", "dropped" or "",
+    and the segment's frame count (0 without one)."""
+    check = check_leading_frame(motion.local_rotations, motion.skeleton.rest_rotations, motion.frames_per_second)
+    if not check.found:
+        return motion, "", 0
+    skip = check.frames
+    if options.drop_calibration_frame:
+        logger.info("%s: %s; dropped", path, check.describe())
+        return replace(motion, local_translations=motion.local_translations[skip:],
+                       local_rotations=motion.local_rotations[skip:]), "dropped", skip
+    logger.info("%s: %s; kept in the clip (retarget and build-graph leave it out; the drop-calibration-frame option removes it at import)",
+                path, check.describe())
+    return motion, "kept", skip
+
+
 def _layer_format(options: ImportBvhOptions, motion: ConvertedMotion) -> str:
     return motion_layer_format(options.layer_format, motion.local_rotations.shape[0] * motion.local_rotations.shape[1])
 
@@ -210,8 +237,12 @@ def import_bvh(path: str | os.PathLike, output_dir: str | os.PathLike, options: 
     if bvh_file.frame_count == 0:
         raise BadDataError("the file has no motion frames", where=path)
     check_frame_rate(bvh_file.frames_per_second, what="the frame rate (1 / Frame Time)", where=path, error=BadDataError)
-    motion = convert_bvh(bvh_file, options)
+    motion, calibration, calibration_count = _calibration(path, convert_bvh(bvh_file, options), options)
     naming = resolve_naming(motion.skeleton.source_names, convention=options.convention, mapping_file=options.mapping_file)
+    # No preset fits: name the joints by the skeleton's structure (rest pose, else the motion).
+    naming = with_structure(naming, motion.skeleton, explicit=bool(options.mapping_file) or options.convention not in (None, "auto"),
+                            what=str(path), tips=motion.tips, rotations=motion.local_rotations,
+                            translations=motion.local_translations)
     asset_name = Path(path).stem
     clip = options.clip_name or clip_name_for(path)
     settings = StageSettings(
@@ -237,6 +268,8 @@ def import_bvh(path: str | os.PathLike, output_dir: str | os.PathLike, options: 
         convention=naming.convention,
         meters_per_unit_source=motion.source_meters_per_unit,
         unit=motion.unit,
+        calibration_frame=calibration,
+        calibration_frames=calibration_count,
     )
 
 
@@ -261,7 +294,7 @@ def add_bvh_clip(path: str | os.PathLike, asset_path: str | os.PathLike, options
     source_scale = usd_motion.source_meters_per_unit(skel_prim)
     if options.units is None and options.scale is None and source_scale:
         options = replace(options, scale=source_scale)
-    motion = convert_bvh(bvh_file, options)
+    motion, calibration, calibration_count = _calibration(path, convert_bvh(bvh_file, options), options)
     reason = _same_skeleton(existing, motion.skeleton)
     if reason:
         raise BadDataError(f"skeleton does not match the asset's: {reason}", where=path)
@@ -287,4 +320,6 @@ def add_bvh_clip(path: str | os.PathLike, asset_path: str | os.PathLike, options
         meters_per_unit_source=motion.source_meters_per_unit,
         unit=motion.unit,
         added=True,
+        calibration_frame=calibration,
+        calibration_frames=calibration_count,
     )

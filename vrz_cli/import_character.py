@@ -14,8 +14,11 @@ asset's controllers (:mod:`vrz_cli.usd.character`):
   thumbnail of each base colour map; morph targets as BlendShapes; a
   VisemeSetAPI mapping when the targets (or VRM expressions) look like
   visemes; LODs as the variant set ``lod``. Large meshes make it a crate layer.
-* **motion**: one SkelAnimation per glTF animation under ``/<Root>/Motion``,
-  one time code per frame; a crate layer for long clips.
+* **motion**: one SkelAnimation per clip under ``/<Root>/Motion``, one time
+  code per frame; a crate layer for long clips. A clip is one glTF
+  animation, or several that share one timeline and drive different nodes
+  (``merge_animations``: Cesium Man's 19 one-joint animations become one
+  ``walk``); each keys only the joints its channels drive.
 
 The stage is ``metersPerUnit = 1``, ``upAxis = Y`` (glTF's), with
 ``timeCodesPerSecond`` the clips' frame rate.
@@ -33,6 +36,7 @@ import numpy as np
 
 from vrz_cli.core.mesh import decimated
 from vrz_cli.errors import BadDataError, UsageError
+from vrz_cli.io.gltf.animation import MERGE_MODES
 from vrz_cli.io.gltf.character import Character, ReadOptions, read_character
 from vrz_cli.io.gltf.materials import TEXTURES_FOLDER
 from vrz_cli.io.textures import MAX_IMAGE_PIXELS, convert_for_usd, thumbnail
@@ -68,6 +72,9 @@ class ImportCharacterOptions:
     URIs may point into (by default a URI leaving the file's folder is
     refused). ``max_image_pixels``: the most pixels (width × height) one
     image may have, checked from its header before decoding (8192 × 8192).
+    ``merge_animations``: ``auto`` (animations on one timeline that drive
+    different nodes become one clip), ``never`` or ``all``
+    (:data:`~vrz_cli.io.gltf.animation.MERGE_MODES`).
     """
 
     convention: str | None = None
@@ -81,6 +88,7 @@ class ImportCharacterOptions:
     force: bool = False
     allow_outside: tuple[Path, ...] = ()
     max_image_pixels: int = MAX_IMAGE_PIXELS
+    merge_animations: str = MERGE_MODES[0]
 
 
 @dataclass(frozen=True)
@@ -113,13 +121,16 @@ class ImportCharacterResult:
     hanim_mapped: int
     viseme_sets: tuple[str, ...]
     lods: tuple[LodReport, ...] = ()
+    merged: tuple[tuple[str, int], ...] = ()
+    """(clip, glTF animations) of each clip merged from several animations."""
 
     def summary_lines(self) -> list[str]:
         """What the CLI prints: the asset and its counts, then one line per level of detail."""
         lines = [f"{self.asset_path}: {self.joints} joints, {self.meshes} meshes, {self.vertices} vertices, "
                  f"{self.triangles} triangles, {self.blend_shapes} blend shapes, {self.materials} materials, "
-                 f"{self.textures} textures, {len(self.clips)} clips at {self.frames_per_second:g} fps; "
-                 f"naming {self.convention or 'none'} ({self.hanim_mapped} H-Anim joints)"
+                 f"{self.textures} textures, {len(self.clips)} clips at {self.frames_per_second:g} fps"
+                 + "".join(f" ({clip}: {count} animations merged)" for clip, count in self.merged)
+                 + f"; naming {self.convention or 'none'} ({self.hanim_mapped} H-Anim joints)"
                  + (f"; visemes from {', '.join(self.viseme_sets)}" if self.viseme_sets else "")]
         for level in self.lods:
             lines.append(f"  {level.name}: {level.triangles} of {level.source_triangles} triangles (ratio {level.ratio:g}), "
@@ -157,7 +168,7 @@ def _read_options(options: ImportCharacterOptions) -> ReadOptions:
     return ReadOptions(convention=options.convention, mapping_file=options.mapping_file,
                        frames_per_second=options.frames_per_second, max_influences=options.max_influences, uv=options.uv,
                        allow_outside=tuple(Path(folder) for folder in options.allow_outside),
-                       max_image_pixels=options.max_image_pixels)
+                       max_image_pixels=options.max_image_pixels, merge_animations=options.merge_animations)
 
 
 def _write_textures(asset: Asset, character: Character, max_texture: int | None, max_pixels: int = MAX_IMAGE_PIXELS) -> None:
@@ -199,6 +210,9 @@ def _layer_format(options: ImportCharacterOptions, character: Character) -> str:
 
 
 def _check_options(options: ImportCharacterOptions) -> None:
+    if options.merge_animations not in MERGE_MODES:
+        raise UsageError(f"merge_animations must be {', '.join(MERGE_MODES[:-1])} or {MERGE_MODES[-1]}, "
+                         f"got {options.merge_animations!r}", parameters=("merge_animations",))
     if options.uv not in UV_MODES:
         raise UsageError(f"uv must be {' or '.join(UV_MODES)}, got {options.uv!r}", parameters=("uv",))
     if options.max_texture is not None and (isinstance(options.max_texture, bool) or not isinstance(options.max_texture, int)
@@ -212,6 +226,27 @@ def _check_options(options: ImportCharacterOptions) -> None:
     for ratio in options.lod:
         if isinstance(ratio, bool) or not isinstance(ratio, (int, float)) or not 0.0 < float(ratio) < 1.0:
             raise UsageError(f"lod ratios must lie in (0, 1), got {ratio!r}", parameters=("lod",))
+
+
+def _with_structure(character: Character, options: ImportCharacterOptions, path) -> Character:
+    """The character with joints named by its structure when no preset (or VRM map) named them."""
+    from dataclasses import replace
+
+    from vrz_cli.hanim.recognise import with_structure
+
+    skeleton = character.skeleton
+    weighted = np.zeros(skeleton.skeleton.joint_count, dtype=bool)
+    for mesh in character.meshes:
+        weighted[np.asarray(mesh.joint_indices)[np.asarray(mesh.joint_weights) > 0.0]] = True
+    clip = character.clips[0] if character.clips else None
+    naming = with_structure(skeleton.naming, skeleton.skeleton,
+                            explicit=options.mapping_file is not None or options.convention not in (None, "auto"),
+                            what=str(path), weighted=weighted if weighted.any() else None,
+                            rotations=None if clip is None else clip.rotations,
+                            translations=None if clip is None else clip.translations)
+    if naming is skeleton.naming:
+        return character
+    return replace(character, skeleton=replace(skeleton, naming=naming))
 
 
 def _integument_samples(character: Character) -> int:
@@ -229,6 +264,7 @@ def import_character(path: str | os.PathLike, output: str | os.PathLike,
     _check_options(options)
     started = time.perf_counter()
     character = read_character(path, _read_options(options))
+    character = _with_structure(character, options, path)
     folder = Path(output)
     settings = StageSettings(up_axis="Y", meters_per_unit=1.0, time_codes_per_second=character.frames_per_second,
                              motion_format=_layer_format(options, character))
@@ -259,6 +295,7 @@ def import_character(path: str | os.PathLike, output: str | os.PathLike,
         hanim_mapped=sum(1 for name in naming.hanim_joints if name),
         viseme_sets=tuple(sorted({mapping.source for mapping in character.visemes.values()})),
         lods=tuple(reports),
+        merged=tuple((clip.name, len(clip.source_animations)) for clip in character.clips if len(clip.source_animations) > 1),
     )
     logger.debug("%s: imported in %.2f s", path, time.perf_counter() - started)
     return result

@@ -61,8 +61,11 @@ def format_info(summary: dict) -> str:
     for skeleton in summary["skeletons"]:
         text = f"skeleton {skeleton['path']}: {skeleton['joints']} joints"
         if "hanimConvention" in skeleton:
-            text += (f", H-Anim names for {skeleton['hanimMapped']} (convention {skeleton['hanimConvention'] or 'none'}, "
-                     f"LOA {skeleton['hanimLoa']})")
+            convention = skeleton['hanimConvention']
+            # "structure": no preset fitted and the recogniser (vrz_cli.hanim.recognise) named the joints.
+            method = ("recognised by structure" if convention == "structure" else
+                      f"convention {convention}" if convention else "convention none")
+            text += f", H-Anim names for {skeleton['hanimMapped']} ({method}, LOA {skeleton['hanimLoa']})"
         lines.append(text)
     for clip in summary["clips"]:
         lines.append(f"clip {clip['name']}: {clip['frames']} frames ({clip['start']:g}–{clip['end']:g}), {clip['seconds']:.3f} s"
@@ -82,5 +85,13 @@ def format_info(summary: dict) -> str:
         lines.append(text)
     if summary["sites"]:
         lines.append(f"sites ({len(summary['sites'])}): " + ", ".join(site["name"] for site in summary["sites"]))
+    for muscle in summary["muscles"]:
+        text = f"muscle {muscle.get('name') or muscle['path']}: {muscle['shape']}"
+        if muscle.get("restLength") is not None:
+            unit = " m" if summary["metersPerUnit"] == 1 else f" units ({summary['metersPerUnit']:g} m)"
+            text += f", rest length {muscle['restLength']:.4g}{unit}"
+        if muscle.get("forceMin") is not None:
+            text += f", force {muscle['forceMin']:.1f} … {muscle['forceMax']:.1f} N over {muscle['samples']} frames"
+        lines.append(text)
     lines.append(f"muscles: {len(summary['muscles'])}, speech: {len(summary['speech'])}, motion graphs: {len(summary['graphs'])}")
     return "\n".join(lines)

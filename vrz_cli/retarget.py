@@ -17,6 +17,7 @@ time codes per second. With ``report`` the measurements are written to
 from __future__ import annotations
 
 import json
+import logging
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -25,6 +26,7 @@ import numpy as np
 
 from vrz_cli.core.limits import check_frame_rate, check_joint_samples
 from vrz_cli.core.motion import calibration_frames, resample
+from vrz_cli.core.calibration import frames_phrase
 from vrz_cli.core.retargeting import (
     cleanup_footskate,
     contact_slip,
@@ -34,9 +36,10 @@ from vrz_cli.core.retargeting import (
     leg_length,
     transfer,
 )
-from vrz_cli.core.plausibility import FloorHeights, Track, check_clip, floor_heights, join_floor_heights, plausibility_lines
-from vrz_cli.core.skeleton import forward_kinematics, partial_forward_kinematics, trs_matrices
-from vrz_cli.core.skinning import skin_points, skinning_matrices
+from vrz_cli.core.retarget_feet import foot_soles
+from vrz_cli.core.clip_checks import skinned_floor_heights
+from vrz_cli.core.plausibility import Track, check_clip, plausibility_lines
+from vrz_cli.core.skeleton import forward_kinematics, partial_forward_kinematics
 from vrz_cli.errors import BadDataError, UsageError
 from vrz_cli.io.atomic import write_text
 from vrz_cli.io.inputs import read_toml
@@ -55,13 +58,17 @@ from vrz_cli.usd.skel import (
 from vrz_cli.usd.integument import bound_meshes
 from vrz_cli.usd.stage import Asset, motion_layer_format
 
+logger = logging.getLogger(__name__)
+
 
 @dataclass(frozen=True)
 class RetargetOptions:
     """``clip``: one source clip (default: the bound one); ``all_clips``: every clip;
     ``mapping_file``: explicit joint pairs; ``ground_height``: source ground (metres,
     default: the lowest foot joint over the first frames); ``cleanup``: footskate
-    cleanup; ``report``: write ``retarget-report.json``."""
+    cleanup; ``report``: write ``retarget-report.json``; ``keep_calibration_frame``:
+    retarget a leading calibration frame (CMU's T-pose, :mod:`vrz_cli.core.calibration`)
+    too, which is left out by default."""
 
     clip: str | None = None
     all_clips: bool = False
@@ -69,6 +76,7 @@ class RetargetOptions:
     ground_height: float | None = None
     cleanup: bool = True
     report: bool = False
+    keep_calibration_frame: bool = False
     force: bool = False
 
 
@@ -87,7 +95,9 @@ class RetargetResult:
         lines = []
         for entry in self.report["clips"]:
             lines.append(f"{self.asset_path}: clip {entry['clip']}_retargeted ({entry['frames']} frames, "
-                         f"leg ratio {entry['leg_ratio']:.3f})")
+                         f"leg ratio {entry['leg_ratio']:.3f}"
+                         + (f"; calibration {frames_phrase(entry['calibration_frames_skipped'])} left out)"
+                            if entry.get("calibration_frames_skipped") else ")"))
             if self.reported:
                 for side, slip in sorted(entry["foot_slip"].items()):
                     lines.append(f"  {side} foot slip during contact: {slip['target_before_mps']:.4f} m/s before cleanup, "
@@ -130,6 +140,82 @@ def load_pair_file(path, source_names, target_names) -> dict[str, str]:
     return dict(pairs)
 
 
+def _structural_names(asset: Asset, skel_prim, skeleton, names: tuple[str, ...], side: str, *, required: bool,
+                      always: bool = False):
+    """``(names, recognition)``: the H-Anim names to pair by, and the structural recognition (None if not run).
+
+    Names a preset or mapping file gave are kept. Without them (convention "")
+    the recogniser names the joints from the rest pose and the bound clip;
+    when it refuses and ``required`` (no mapping file), that is bad data.
+    With a mapping file the recognition only checks the pairs; ``always``
+    runs it for named skeletons too (the source: is its rest pose standing?).
+    """
+    from vrz_cli.hanim.recognise import NotHumanoidError, recognise_skeleton
+    from vrz_cli.usd.motion import hanim_convention
+
+    convention = hanim_convention(skel_prim)
+    if convention and convention != "structure" and required and not always:
+        return names, None
+    source_names = skel_prim.GetAttribute("hanim:sourceJointNames").Get() if skel_prim.HasAttribute(
+        "hanim:sourceJointNames") else None
+    hints = tuple(source_names) if source_names and len(source_names) == skeleton.joint_count else None
+    rotations = translations = None
+    try:
+        clip = find_clip(asset, skel_prim, None)
+        animation = read_animation(clip)
+        if has_time_samples(clip) and animation["joints"]:
+            translations, rotations = animation_in_skeleton_order(animation, skeleton.joint_paths(), skeleton)
+    except BadDataError:
+        pass
+    try:
+        recognition = recognise_skeleton(skeleton, rotations=rotations, translations=translations, joint_names=hints)
+    except NotHumanoidError as error:
+        if not required or convention:
+            return names, None
+        raise BadDataError(f"the {side} skeleton is {error.message}", where=asset.root_path) from None
+    if convention:
+        return names, recognition
+    logger.info("%s %s: %s", side, asset.root_path, recognition.summary())
+    return recognition.hanim_joints, recognition
+
+
+def _standing_reference(asset: Asset, skel_prim, skeleton, structure):
+    """The source skeleton with the standing clip frame the recogniser read as its rest pose.
+
+    Some BVH exports (the Bandai Namco set) give OFFSETs in bone-local axes,
+    so the rest pose lies folded on the floor; the rest alignment of the
+    transfer needs a standing source. Only for a rest pose the recogniser
+    found not upright (``structure.frame`` ≥ 0).
+    """
+    if structure is None or structure.frame < 0:
+        return skeleton
+    from dataclasses import replace
+
+    clip = find_clip(asset, skel_prim, None)
+    translations, rotations = animation_in_skeleton_order(read_animation(clip), skeleton.joint_paths(), skeleton)
+    frame = min(structure.frame, len(rotations) - 1)
+    logger.info("source %s: the rest pose does not stand; frame %d is the reference pose", asset.root_path, frame)
+    return replace(skeleton, rest_rotations=np.array(rotations[frame]), rest_translations=np.array(translations[frame]))
+
+
+def _check_pairs(explicit: dict[str, str], source, target, source_structure, target_structure, path) -> None:
+    """Warn about pairs of a mapping file that join a left joint to a right one (by structure)."""
+    if source_structure is None or target_structure is None:
+        return
+    source_index = {name: index for index, name in enumerate(source.joint_names)}
+    target_index = {name: index for index, name in enumerate(target.joint_names)}
+    swapped = []
+    for target_name, source_name in explicit.items():
+        a = target_structure.hanim_joints[target_index[target_name]]
+        b = source_structure.hanim_joints[source_index[source_name]]
+        if a[:2] in ("l_", "r_") and b[:2] in ("l_", "r_") and a[:2] != b[:2]:
+            swapped.append(f"{target_name} ({a}) = {source_name} ({b})")
+    if swapped:
+        logger.warning("%s: %d pair%s join a left joint to a right one by the skeletons' structure "
+                       "(left and right swapped?): %s", path, len(swapped), "s" if len(swapped) > 1 else "",
+                       ", ".join(swapped[:6]) + (", …" if len(swapped) > 6 else ""))
+
+
 def _source_clips(asset: Asset, skel_prim, options: RetargetOptions) -> list:
     if options.all_clips:
         clips = find_animations(asset.stage)
@@ -139,10 +225,10 @@ def _source_clips(asset: Asset, skel_prim, options: RetargetOptions) -> list:
     return [find_clip(asset, skel_prim, options.clip)]
 
 
-def _ground_frames(frame_rate: float, rotations: np.ndarray | None = None) -> slice:
+def _ground_frames(frame_rate: float, rotations: np.ndarray | None = None, rest_rotations: np.ndarray | None = None) -> slice:
     """The frames the ground height is measured over: the first 0.5 s after any leading calibration
-    frames (all rotations zero, a T-pose whose feet do not stand where the clip's do)."""
-    skip = calibration_frames(rotations) if rotations is not None and rotations.shape[0] > 1 else 0
+    segment (a T-pose whose feet do not stand where the clip's do; kept with ``keep_calibration_frame``)."""
+    skip = calibration_frames(rotations, rest_rotations, frame_rate) if rotations is not None and rotations.shape[0] > 1 else 0
     return slice(skip, skip + max(1, int(frame_rate * 0.5)))
 
 
@@ -168,6 +254,15 @@ def retarget(source_path, target_path, output, options: RetargetOptions = Retarg
     source_hanim = hanim_joint_names(source_prim, source.joint_count)
     target_hanim = hanim_joint_names(target_prim, target.joint_count)
     explicit = load_pair_file(options.mapping_file, source.joint_names, target.joint_names) if options.mapping_file else None
+    # Assets no preset named (and older imports) are named by their structure here; a skeleton
+    # that is no humanoid (the Fox) is refused with the recogniser's reason.
+    source_hanim, source_structure = _structural_names(source_asset, source_prim, source, source_hanim, "source",
+                                                       required=explicit is None, always=True)
+    target_hanim, target_structure = _structural_names(target_asset, target_prim, target, target_hanim, "target",
+                                                       required=explicit is None)
+    if explicit is not None:
+        _check_pairs(explicit, source, target, source_structure, target_structure, options.mapping_file)
+    source = _standing_reference(source_asset, source_prim, source, source_structure)
     correspondence = correspond(source.joint_names, source_hanim, target.joint_names, target_hanim, explicit)
     if not correspondence.pairs:
         raise BadDataError("the skeletons have no joints in common (no shared H-Anim names; give mapping_file)",
@@ -195,11 +290,14 @@ def retarget(source_path, target_path, output, options: RetargetOptions = Retarg
     meshes: list = []
 
     def target_meshes() -> list:
-        """The target's skinned meshes, read once (for the report's floor check)."""
+        """The target's skinned meshes, read once (for the soles and the report's floor check)."""
         if not meshes:
             meshes.append(bound_meshes(Asset.open(target_path).stage, target_prim, target.joint_paths()))
         return meshes[0]
 
+    # The feet are placed by their soles (from the skinned meshes), not by the ankles.
+    soles, sole_floor = (foot_soles(target, target_feet, target_meshes(), bind_transforms(target_prim, target.joint_count),
+                                    target_leg) if target_feet else ({}, None))
     results = []
     for clip_prim in _source_clips(source_asset, source_prim, options):
         started = time.perf_counter()
@@ -212,14 +310,17 @@ def retarget(source_path, target_path, output, options: RetargetOptions = Retarg
         translations, rotations = animation_in_skeleton_order(animation, source.joint_paths(), source)
         if not (np.all(np.isfinite(translations)) and np.all(np.isfinite(rotations))):
             raise BadDataError("source clip contains NaN or infinite values", where=str(clip_prim.GetPath()))
+        # A leading T-pose would start (and, looping, flash) the retargeted clip; it is not motion.
+        skipped = 0 if options.keep_calibration_frame else calibration_frames(rotations, source.rest_rotations, source_rate)
+        translations, rotations = translations[skipped:], rotations[skipped:]
         source_pose = forward_kinematics(source.parents, rotations, translations)
         source_positions = source_pose[1]
-        ground_frames = _ground_frames(source_rate, rotations)
+        ground_frames = _ground_frames(source_rate, rotations, source.rest_rotations)
         source_ground = options.ground_height if options.ground_height is not None else _ground(source_positions, source_feet, ground_frames)
         new_translations, new_rotations = transfer(
             source, translations, rotations, target, correspondence, source_root=source_root, target_root=target_root,
             leg_ratio=leg_ratio, source_ground=source_ground, target_ground=target_ground, source_pose=source_pose,
-            target_hanim=target_hanim, legs=legs, ground_frames=ground_frames,
+            target_hanim=target_hanim, legs=legs, ground_frames=ground_frames, soles=soles, floor=sole_floor,
         )
         new_translations, new_rotations = resample(new_translations, new_rotations, source_rate, target_rate)
         # Cleanup and contacts need the legs only: large skeletons (hands, face) skip the rest.
@@ -230,8 +331,9 @@ def retarget(source_path, target_path, output, options: RetargetOptions = Retarg
         before_positions = before_pose[1]
         contacts: dict[str, np.ndarray] = {}
         if options.cleanup and target_feet:
-            new_rotations, contacts = cleanup_footskate(target, new_translations, new_rotations, target_feet, target_rate,
-                                                        target_leg, target_ground, pose=before_pose)
+            new_translations, new_rotations, contacts = cleanup_footskate(
+                target, new_translations, new_rotations, target_feet, target_rate, target_leg, target_ground, pose=before_pose,
+                soles=soles, floor=sole_floor, root=target_root)
         elif target_feet:
             contacts = {side: detect_contacts(before_positions[:, chain[2]], target_rate, target_leg)
                         for side, chain in target_feet.items()}
@@ -245,11 +347,11 @@ def retarget(source_path, target_path, output, options: RetargetOptions = Retarg
                               correspondence, target_root)
             source_track = Track(source, tuple(source_hanim), rotations, source_pose[0], source_positions, source_rate)
             target_track = Track(target, tuple(target_hanim), new_rotations, after_rotations, after_positions, target_rate)
-            heights = _floor_heights(target_meshes(), bind_transforms(target_prim, target.joint_count), target, target_feet,
+            heights = skinned_floor_heights(target_meshes(), bind_transforms(target_prim, target.joint_count), target, target_feet,
                                      after_rotations, after_positions)
             # The floor is where the rest pose stands: its lowest foot point (0 for most
             # characters, 1 cm for the H-Anim references, below 0 for gizmo-footed test rigs).
-            rest = _floor_heights(target_meshes(), bind_transforms(target_prim, target.joint_count), target, target_feet,
+            rest = skinned_floor_heights(target_meshes(), bind_transforms(target_prim, target.joint_count), target, target_feet,
                                   *forward_kinematics(target.parents, target.rest_rotations[None], target.rest_translations[None]))
             floor = 0.0 if rest is None else float(min((values[0] for values in rest.feet.values()), default=rest.lowest[0]))
             plausibility = check_clip(source_track, target_track, correspondence.pairs, source_leg=source_leg,
@@ -257,7 +359,8 @@ def retarget(source_path, target_path, output, options: RetargetOptions = Retarg
             report["floor_m"] = floor
             report["plausibility"] = plausibility.measurements
             report["warnings"] = list(plausibility.warnings)
-        report.update(clip=clip_prim.GetName(), frames=int(new_rotations.shape[0]), seconds_of_motion=new_rotations.shape[0] / target_rate,
+        report.update(clip=clip_prim.GetName(), frames=int(new_rotations.shape[0]), calibration_frames_skipped=skipped,
+                      seconds_of_motion=new_rotations.shape[0] / target_rate,
                       solve_seconds=round(seconds, 4), leg_ratio=leg_ratio,
                       unmapped_target_joints=list(correspondence.unmapped_target),
                       ambiguous_target_joints=list(correspondence.ambiguous))
@@ -265,44 +368,6 @@ def retarget(source_path, target_path, output, options: RetargetOptions = Retarg
 
     output = Path(output)
     return _write_output(target_asset, output, target, results, options, correspondence)
-
-
-def _floor_heights(meshes, bind, target, feet, world_rotations, world_positions) -> FloorHeights | None:
-    """Lowest skinned point per frame, overall and per foot, of ``meshes`` posed by the target's world pose.
-
-    A foot's vertices are those its ankle and the ankle's descendants carry
-    with half their weight or more. Frames are skinned a slice at a time,
-    which bounds the memory whatever the clip's length. None without meshes
-    or bind transforms.
-    """
-    if not meshes or bind is None:
-        return None
-    inverse_bind = np.linalg.inv(bind)
-    descendants = {side: [joint for joint in range(target.joint_count) if _below(target.parents, joint, chain[2])]
-                   for side, chain in feet.items()}
-    foot_vertices = [{side: np.flatnonzero(np.where(np.isin(mesh.joint_indices, joints), mesh.joint_weights, 0.0).sum(axis=1) >= 0.5)
-                      for side, joints in descendants.items()} for mesh in meshes]
-    frames_per_slice = max(1, (1 << 21) // max(1, sum(len(mesh.points) for mesh in meshes)))
-    parts = []
-    for start in range(0, world_rotations.shape[0], frames_per_slice):
-        frames = slice(start, start + frames_per_slice)
-        matrices = skinning_matrices(trs_matrices(world_positions[frames], world_rotations[frames]), inverse_bind)
-        pieces = [floor_heights(skin_points(mesh.points, mesh.joint_indices, mesh.joint_weights, matrices), vertices)
-                  for mesh, vertices in zip(meshes, foot_vertices)]
-        sides = {side for piece in pieces for side in piece.feet}
-        parts.append(FloorHeights(np.min([piece.lowest for piece in pieces], axis=0),
-                                  {side: np.min([piece.feet[side] for piece in pieces if side in piece.feet], axis=0)
-                                   for side in sides}))
-    return join_floor_heights(parts)
-
-
-def _below(parents: np.ndarray, joint: int, ancestor: int) -> bool:
-    """Whether ``joint`` is ``ancestor`` or below it."""
-    while joint >= 0:
-        if joint == ancestor:
-            return True
-        joint = parents[joint]
-    return False
 
 
 def _measure(source, target, source_positions, before, after, source_feet, target_feet, contacts, source_rate, target_rate,

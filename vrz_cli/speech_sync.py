@@ -345,13 +345,17 @@ def _no_targets_error(skeleton_path: str, faces: list[FaceTargets], where) -> Ba
         parameters=("add_face",))
 
 
-def _check_faces(asset: Asset, skel_prim, options: SpeechSyncOptions) -> None:
-    """Refuse an asset no face of which can show visemes (unless a head is to be generated)."""
+def _check_faces(asset: Asset, skel_prim, options: SpeechSyncOptions, where=None) -> None:
+    """Refuse an asset no face of which can show visemes (unless a head is to be generated).
+
+    ``where`` is the file the message names (None: the asset's root layer); a
+    staged copy names its source, not the hidden staging folder.
+    """
     if options.add_face or usd_speech.has_generated_face(asset.stage):
         return
     faces = [usd_speech.face_targets(prim) for prim in bound_mesh_prims(asset.stage, skel_prim)]
     if not any(face.has_visemes for face in faces):
-        raise _no_targets_error(usd_speech.skeleton_path(skel_prim), faces, asset.root_path)
+        raise _no_targets_error(usd_speech.skeleton_path(skel_prim), faces, where or asset.root_path)
 
 
 def write_speech(asset: Asset, utterance: Utterance, options: SpeechSyncOptions) -> SpeechSyncResult:
@@ -477,7 +481,7 @@ def speech_sync(asset_path: str | os.PathLike, output: str | os.PathLike,
 
     def speak_into(asset: Asset) -> tuple[SpeechSyncResult, float, float]:
         # Fail on a face-less asset before spending time on speech.
-        _check_faces(asset, find_skeleton_prim(asset), options)
+        _check_faces(asset, find_skeleton_prim(asset), options, where=source_root)
         opened = time.perf_counter()
         utterance = speak(options)
         synthesized = time.perf_counter()

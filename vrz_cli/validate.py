@@ -1,7 +1,9 @@
 """``vrz validate``: USD's own validators, vrz's schema checks and the Khronos glTF-Validator.
 
 Assets and USD files go through the rules of :mod:`vrz_cli.usd.checks` (one
-class per check); glTF, GLB and VRM files through the Khronos glTF-Validator.
+class per check), and with ``motion`` every clip through the pose-plausibility
+rules of :mod:`vrz_cli.usd.motion_checks`; glTF, GLB and VRM files through the
+Khronos glTF-Validator.
 Every check collects findings; none stops at the first. A finding prints as
 ``path: severity: message`` where path is a file, ``file#/json/pointer`` or
 ``file:/Prim/Path``.
@@ -10,6 +12,11 @@ A path that cannot be checked at all (a truncated or garbage layer, a folder
 that is no asset, a path USD cannot represent) is one ``open`` error finding,
 and the other paths are still checked; the CLI prints such findings as
 ``vrz validate: error: <message> (<path>)`` lines on stderr.
+
+Exit policy: errors fail the validation (exit 1); warnings, such as a broken
+motion limit, do not, unless ``strict``. Motion checks warn rather than
+fail because they measure plausibility, not validity: a stylised or
+hand-keyed clip may break a limit on purpose.
 """
 
 from __future__ import annotations
@@ -26,7 +33,7 @@ from vrz_cli.io.gltf.read import MAX_GLTF_BYTES
 from vrz_cli.io.gltf.validator import validate_gltf
 from vrz_cli.io.inputs import read_regular_file
 from vrz_cli.usd.asset_info import open_asset, printable_path, quiet_usd, tf_message
-from vrz_cli.usd.checks import SEVERITIES, Finding, check_asset
+from vrz_cli.usd.checks import RULES, SEVERITIES, Finding, check_asset
 
 __all__ = ["SEVERITIES", "Finding", "ValidateResult", "validate", "validate_path", "validate_gltf_file", "validate_usd"]
 
@@ -39,10 +46,12 @@ OPEN_CHECK = "open"
 
 @dataclass(frozen=True)
 class ValidateResult:
-    """The findings of every path checked, in order; ``paths``: how many paths were checked."""
+    """The findings of every path checked, in order; ``paths``: how many paths were checked;
+    ``strict``: warnings fail the validation too."""
 
     findings: list[Finding]
     paths: int
+    strict: bool = False
 
     @property
     def errors(self) -> int:
@@ -54,7 +63,7 @@ class ValidateResult:
 
     @property
     def failed(self) -> bool:
-        return self.errors > 0
+        return self.errors > 0 or (self.strict and self.warnings > 0)
 
     @property
     def unopened(self) -> list[Finding]:
@@ -74,28 +83,36 @@ class ValidateResult:
         return f"{self.paths} checked: {self.errors} errors, {self.warnings} warnings"
 
 
-def validate(paths, *, allow_outside: Iterable[str | os.PathLike] = ()) -> ValidateResult:
+def validate(paths, *, allow_outside: Iterable[str | os.PathLike] = (), motion: bool = False,
+             strict: bool = False) -> ValidateResult:
     """Validate each of ``paths`` (asset folders, USD files, glTF/GLB/VRM files).
 
     ``allow_outside``: folders besides a glTF file's own that its buffer and
     image URIs may point into (see :func:`vrz_cli.io.inputs.contained_path`).
+    ``motion``: also run the pose-plausibility rules on every clip of an
+    asset or USD file. ``strict``: warnings fail the validation too.
     """
     paths = list(paths)
     allow_outside = tuple(allow_outside)
     findings: list[Finding] = []
     for path in paths:
-        findings.extend(validate_path(path, allow_outside=allow_outside))
-    return ValidateResult(findings, len(paths))
+        findings.extend(validate_path(path, allow_outside=allow_outside, motion=motion))
+    return ValidateResult(findings, len(paths), strict=strict)
 
 
-def validate_path(path: str | os.PathLike, *, allow_outside: Iterable[str | os.PathLike] = ()) -> list[Finding]:
-    """Validate an asset folder, a USD file or a glTF/GLB/VRM file."""
+def validate_path(path: str | os.PathLike, *, allow_outside: Iterable[str | os.PathLike] = (),
+                  motion: bool = False) -> list[Finding]:
+    """Validate an asset folder, a USD file or a glTF/GLB/VRM file (``motion``: the clips' plausibility too)."""
     path = Path(path)
     suffix = path.suffix.lower()
     if suffix in _GLTF_SUFFIXES and not path.is_dir():
-        return validate_gltf_file(path, allow_outside=allow_outside)
+        findings = validate_gltf_file(path, allow_outside=allow_outside)
+        if motion:
+            findings.append(Finding(printable_path(path), "info", "motion checks run on assets; import the file to check its clips",
+                                    "motion"))
+        return findings
     if path.is_dir() or suffix in _USD_SUFFIXES:
-        return validate_usd(path)
+        return validate_usd(path, motion=motion)
     return [Finding(printable_path(path), "error", f"unsupported file type {suffix!r} (expected an asset, USD or glTF)", "input")]
 
 
@@ -122,8 +139,9 @@ def validate_gltf_file(path: Path, *, allow_outside: Iterable[str | os.PathLike]
     return findings
 
 
-def validate_usd(path: Path) -> list[Finding]:
-    """The registered rules of :mod:`vrz_cli.usd.checks` on an asset folder or USD file.
+def validate_usd(path: Path, *, motion: bool = False) -> list[Finding]:
+    """The registered rules of :mod:`vrz_cli.usd.checks` on an asset folder or USD file, with ``motion``
+    also the rules of :mod:`vrz_cli.usd.motion_checks`.
 
     An asset that cannot be opened, or that USD fails on while it is checked,
     is one error finding (check ``open``) naming the layer at fault.
@@ -133,7 +151,12 @@ def validate_usd(path: Path) -> list[Finding]:
     except VrzError as error:
         return [Finding(error.where or printable_path(path), "error", error.message, OPEN_CHECK)]
     try:
+        rules = None
+        if motion:
+            from vrz_cli.usd.motion_checks import motion_rules
+
+            rules = [*RULES, *motion_rules()]
         with quiet_usd():
-            return check_asset(asset)
+            return check_asset(asset, rules)
     except Tf.ErrorException as error:
         return [Finding(printable_path(asset.root_path), "error", f"cannot read the asset: {tf_message(error)}", OPEN_CHECK)]

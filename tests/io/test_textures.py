@@ -235,3 +235,95 @@ def test_thumbnail(tmp_path, cesium_jpeg):
     assert textures.read_image(small)[0].shape == (21, 64, 3)
     tiny = textures.thumbnail(wide, tmp_path / "tiny.png", size=500)
     assert textures.read_image(tiny)[0].shape == (30, 90, 4)  # never enlarged
+
+
+# ---------------------------------------------------------------------------
+# The source format kept beside the USD texture, and images for glTF
+
+
+def png_chunk(kind: bytes, payload: bytes) -> bytes:
+    return struct.pack(">I", len(payload)) + kind + payload + struct.pack(">I", zlib.crc32(kind + payload))
+
+
+def test_webp_source_is_kept_beside_its_png(tmp_path, avatar_images):
+    name, data, mime = avatar_images[1]
+    path = textures.convert_for_usd(data, mime, tmp_path, name)
+    kept = textures.kept_source(path)
+    assert kept == (tmp_path / f"{name}.webp", "image/webp") and kept[0].read_bytes() == data
+    small = textures.convert_for_usd(data, mime, tmp_path, "small", max_size=128)
+    kept_small, _ = textures.kept_source(small)
+    pixels, format_name = textures.read_image(kept_small)
+    assert format_name == "webp" and pixels.shape[:2] == (128, 128), "the kept source follows the asset's size"
+
+
+def test_png_and_jpeg_keep_no_second_file(tmp_path, cesium_jpeg, fox_png):
+    png = textures.convert_for_usd(fox_png, None, tmp_path, "fox")
+    jpeg = textures.convert_for_usd(cesium_jpeg, None, tmp_path, "cesium")
+    assert textures.kept_source(png) is None and textures.kept_source(jpeg) is None
+    assert sorted(path.name for path in tmp_path.iterdir()) == ["cesium.jpg", "fox.png"]
+
+
+def test_a_kept_source_that_is_not_webp_is_ignored(tmp_path, fox_png, caplog):
+    png = textures.convert_for_usd(fox_png, None, tmp_path, "fox")
+    (tmp_path / "fox.webp").write_bytes(fox_png)
+    assert textures.kept_source(png) is None
+    assert "not image/webp data" in caplog.text
+    (tmp_path / "fox.webp").unlink()
+    (tmp_path / "fox.webp").symlink_to(png)
+    assert textures.kept_source(png) is None
+
+
+def test_png_for_gltf_drops_only_the_colour_chunks_gltf_ignores():
+    pixels = np.random.default_rng(4).integers(0, 256, (6, 5, 3)).astype(np.uint8)
+    plain = handmade_png(pixels)
+    header, rest = plain[:33], plain[33:]
+    tagged = (header + png_chunk(b"iCCP", b"icc\0\0" + zlib.compress(b"profile")) + png_chunk(b"gAMA", struct.pack(">I", 100000))
+              + png_chunk(b"cHRM", bytes(32)) + png_chunk(b"pHYs", struct.pack(">IIB", 2835, 5000, 1))
+              + png_chunk(b"tEXt", b"Comment\0kept") + rest)
+    cleaned = textures.png_for_gltf(tagged)
+    assert png_chunks(cleaned) == [b"IHDR", b"tEXt", b"IDAT", b"IEND"]
+    assert textures.png_for_gltf(plain) == plain, "nothing to drop: the same bytes"
+    decoded, _ = textures.read_image(cleaned)
+    assert np.array_equal(decoded, pixels)
+    square = header + png_chunk(b"pHYs", struct.pack(">IIB", 2835, 2835, 1)) + png_chunk(b"sRGB", b"\0") + rest
+    assert textures.png_for_gltf(square) == square
+    assert textures.png_for_gltf(plain[:40]) == plain[:40], "a cut file is left for the decoder to refuse"
+    assert textures.png_for_gltf(b"GIF89a") == b"GIF89a"
+
+
+def test_webp_writing_is_lossless_for_data_and_expands_gray(tmp_path):
+    rng = np.random.default_rng(5)
+    rgba = rng.integers(0, 256, (17, 9, 4)).astype(np.uint8)
+    path = textures.write_texture(rgba, tmp_path / "data.webp", color_space="raw")
+    back, format_name = textures.read_image(path)
+    visible = rgba[:, :, 3] > 0
+    # libwebp does not keep the colour of fully transparent pixels.
+    assert format_name == "webp" and np.array_equal(back[visible], rgba[visible]) and not visible.all()
+    assert np.array_equal(back[:, :, 3], rgba[:, :, 3])
+    gray = (rng.integers(0, 256, (8, 8, 1)) * 257).astype(np.uint16)
+    back, _ = textures.read_image(textures.write_texture(gray, tmp_path / "gray.webp"))
+    assert back.shape == (8, 8, 3) and np.array_equal(back[:, :, 0], np.round(gray[:, :, 0] / 257).astype(np.uint8))
+    with pytest.raises(UsageError, match="webp_quality"):
+        textures.write_texture(rgba, tmp_path / "bad.webp", webp_quality=0)
+
+
+def test_gltf_image_modes(tmp_path, avatar_images, cesium_jpeg, fox_png):
+    name, webp, mime = avatar_images[0]
+    webp_texture = textures.convert_for_usd(webp, mime, tmp_path, name, color_space="raw")
+    jpeg_texture = textures.convert_for_usd(cesium_jpeg, None, tmp_path, "cesium")
+    png_texture = textures.convert_for_usd(fox_png, None, tmp_path, "fox")
+    assert textures.gltf_image(webp_texture) == (webp, "image/webp")
+    assert textures.gltf_image(jpeg_texture) == (cesium_jpeg, "image/jpeg")
+    assert textures.gltf_image(png_texture) == (textures.png_for_gltf(fox_png), "image/png")
+    data, mime_type = textures.gltf_image(webp_texture, "png", color_space="raw")
+    assert mime_type == "image/png" and np.array_equal(textures.read_image(data)[0], textures.read_image(webp)[0])
+    data, mime_type = textures.gltf_image(jpeg_texture, "png")
+    assert mime_type == "image/png" and np.array_equal(textures.read_image(data)[0], textures.read_image(cesium_jpeg)[0])
+    assert textures.gltf_image(webp_texture, "webp") == (webp, "image/webp")
+    data, mime_type = textures.gltf_image(png_texture, "webp", color_space="raw")
+    assert mime_type == "image/webp" and np.array_equal(textures.read_image(data)[0], textures.read_image(fox_png)[0])
+    data, mime_type = textures.gltf_image(jpeg_texture, "webp")
+    lossy = textures.read_image(data)[0].astype(int) - textures.read_image(cesium_jpeg)[0].astype(int)
+    assert mime_type == "image/webp" and np.abs(lossy).mean() < 3.0 and len(data) < len(cesium_jpeg)
+    with pytest.raises(UsageError, match="textures must be one of"):
+        textures.gltf_image(png_texture, "ktx2")

@@ -48,6 +48,27 @@ bool KeepImageBytes(tinygltf::Image *image, const int, std::string *err, std::st
 }
 #endif
 
+bool IsWebp(const unsigned char *bytes, int size) {
+  return size >= 12 && bytes[0] == 'R' && bytes[1] == 'I' && bytes[2] == 'F' && bytes[3] == 'F' && bytes[8] == 'W' &&
+         bytes[9] == 'E' && bytes[10] == 'B' && bytes[11] == 'P';
+}
+
+// stb decodes PNG and JPEG but not WebP (EXT_texture_webp): WebP images are
+// kept undecoded after their signature is checked; the rest go to the default.
+bool LoadImageOrKeepWebp(tinygltf::Image *image, const int index, std::string *err, std::string *warn, int width,
+                         int height, const unsigned char *bytes, int size, void *user) {
+  if (IsWebp(bytes, size)) {
+    image->image.assign(bytes, bytes + size);
+    image->as_is = true;
+    return true;
+  }
+#ifdef VRZ_NO_STB
+  return KeepImageBytes(image, index, err, warn, width, height, bytes, size, user);
+#else
+  return tinygltf::LoadImageData(image, index, err, warn, width, height, bytes, size, user);
+#endif
+}
+
 }  // namespace
 
 int main(int argc, char **argv) {
@@ -57,9 +78,7 @@ int main(int argc, char **argv) {
   }
   const std::string path = argv[1];
   tinygltf::TinyGLTF loader;
-#ifdef VRZ_NO_STB
-  loader.SetImageLoader(KeepImageBytes, nullptr);
-#endif
+  loader.SetImageLoader(LoadImageOrKeepWebp, nullptr);
   tinygltf::Model model;
   std::string err;
   std::string warn;

@@ -11,9 +11,11 @@ Test data are not optional: :func:`require_data` fails when a file is missing.
 Tools (:data:`TOOLS`):
 
 * ``gltf-validator``: Node and the npm package ``gltf-validator`` (``npm install``);
+* ``mikktspace``: Node and the npm package ``mikktspace`` (the reference MikkTSpace in WebAssembly);
 * ``tinygltf``: g++ with ``tiny_gltf.h`` and nlohmann-json (the independent glTF loader);
 * ``DracoPy``, ``meshopt``, ``distributed``: the optional Python packages of the
   ``test`` extra (Draco decoding, the meshoptimizer reference binding, Dask).
+* ``opensim``: the OpenSim 4.6 Python wheel (the independent muscle path reference).
 """
 
 from __future__ import annotations
@@ -52,12 +54,32 @@ def _python_package(name: str, install: str):
     return missing
 
 
+def _opensim() -> str | None:
+    try:
+        import opensim  # noqa: F401  (the wheel's native libraries load here)
+    except ImportError as error:
+        return f"the OpenSim Python wheel cannot be imported ({error}; pip install opensim==4.6)"
+    return None
+
+
+def _mikktspace() -> str | None:
+    from vrz_cli.io.gltf.validator import validator_unavailable
+
+    problem = validator_unavailable()
+    if problem is not None:
+        return problem.message  # Node is missing, or the repository's node_modules
+    folder = Path(__file__).resolve().parents[2] / "node_modules" / "mikktspace"
+    return None if folder.is_dir() else f"{folder} is missing (run `npm ci` in the repository)"
+
+
 TOOLS = {
     "gltf-validator": _gltf_validator,
+    "mikktspace": _mikktspace,
     "tinygltf": _tinygltf,
     "DracoPy": _python_package("DracoPy", "DracoPy"),
     "meshopt": _python_package("meshopt", "meshopt"),
     "distributed": _python_package("distributed", "'dask[distributed]'"),
+    "opensim": _opensim,
 }
 
 

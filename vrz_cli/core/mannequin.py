@@ -27,9 +27,10 @@ quaternions are x, y, z, w (w last, :mod:`vrz_cli.core.quat`). The shape depends
 the joints' rest *positions* only, never on how their local frames are
 rotated, so two skeletons with equal rest positions get equal meshes.
 
-The module is about 830 lines, above the ~800 guideline, because the capsule
-geometry, the strips, the seam copies and the per-mode UV charts all index
-the same ring tables; the chart packing itself lives in :mod:`vrz_cli.core.uv`.
+The module is about 820 lines, above the ~800 guideline, because the capsule
+geometry, the strips, the seam copies and the per-mode UV charts all index the
+same ring tables; the chart packing lives in :mod:`vrz_cli.core.uv` and the
+head's rules in :mod:`vrz_cli.core.head`.
 
 A bone is the segment from a joint to one of its children, or to an end site
 (a *tip*); the piece for a joint spans to each of its children, as H-Anim
@@ -56,7 +57,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from vrz_cli.core import quat
+from vrz_cli.core import head, quat
 from vrz_cli.core.mesh import SkinnedMesh
 from vrz_cli.core.skeleton import Skeleton, forward_kinematics
 from vrz_cli.core.uv import pack_charts, split_corners
@@ -94,11 +95,8 @@ _RADIUS_EXPONENT = 0.8
 _RADIUS_LIMITS = (0.004, 0.1)
 # Distal radius as a fraction of the proximal one, unless a child is thicker.
 _TAPER = 0.8
-# The topmost end bone pointing up is a head: its radius relative to its
-# length, and how many times its length it counts in the downstream length
-# of the bones carrying it (a head is heavy, so the neck is not a thread).
-_CROWN_RADIUS = 0.8
-_CROWN_LOAD = 4.0
+# The topmost end bone pointing up is a head (:func:`vrz_cli.core.head.crown_bone`),
+# round and heavy (:data:`~vrz_cli.core.head.CROWN_RADIUS`, :data:`~vrz_cli.core.head.CROWN_LOAD`).
 # Childless joints without a tip get a short stub along their incoming bone:
 # (fraction of the incoming bone, minimum and maximum fraction of the size).
 _NUB_LENGTH = (0.3, 0.01, 0.05)
@@ -409,17 +407,17 @@ def _bone_radii(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Proximal and distal radii (skeleton units) of every bone."""
     bone_count = bones.count
-    crown = _crown_bone(bones, directions, up)
+    crown = head.crown_bone(bones.ends, bones.distal_joint, directions, up)
     downstream = lengths.copy()
     if crown >= 0:
-        downstream[crown] *= _CROWN_LOAD
+        downstream[crown] *= head.CROWN_LOAD
     for bone in range(bone_count - 1, -1, -1):
         parent = bones.parent_bone[bone]
         if parent >= 0:
             downstream[parent] += downstream[bone]
     proximal = size * np.clip(_RADIUS_SCALE * (downstream / size) ** _RADIUS_EXPONENT, *_RADIUS_LIMITS)
     if crown >= 0:
-        proximal[crown] = min(max(proximal[crown], _CROWN_RADIUS * lengths[crown]), _RADIUS_LIMITS[1] * size)
+        proximal[crown] = min(max(proximal[crown], head.CROWN_RADIUS * lengths[crown]), _RADIUS_LIMITS[1] * size)
 
     thickest_child = np.zeros(bone_count)
     has_parent = bones.parent_bone >= 0
@@ -435,17 +433,6 @@ def _bone_radii(
     proximal[stubs] = knob
     distal[stubs] = knob
     return proximal, distal
-
-
-def _crown_bone(bones: _Bones, directions: np.ndarray, up: np.ndarray) -> int:
-    """The head: the end bone reaching highest, if it points up; else -1."""
-    if bones.count == 0:
-        return -1
-    heights = bones.ends @ up
-    top = int(np.argmax(heights))
-    if bones.distal_joint[top] < 0 and float(directions[top] @ up) > 0.5:
-        return top
-    return -1
 
 
 def _ring_frames(

@@ -10,12 +10,13 @@ rotations (F, J, 4); frame ``f`` of a clip at ``frames_per_second`` is at
 
 from __future__ import annotations
 
-import math
 from collections.abc import Iterable, Sequence
 
 import numpy as np
 
 from vrz_cli.core import quat
+# One detection of a leading calibration frame for every step (re-exported here for the motion callers).
+from vrz_cli.core.calibration import calibration_frames
 from vrz_cli.errors import BadDataError
 
 __all__ = [
@@ -91,21 +92,6 @@ def resample(translations: np.ndarray, rotations: np.ndarray, source_rate: float
     times = np.arange(0.0, duration + 0.5 / target_rate, 1.0 / target_rate)
     new_translations, new_rotations = sample_frames(translations, rotations, source_rate, times)
     return new_translations, quat.make_continuous(new_rotations)
-
-
-def calibration_frames(local_rotations: np.ndarray) -> int:
-    """1 when frame 0 of rotations (F, J, 4) is a calibration pose (CMU's T-pose) the motion jumps out of, else 0.
-
-    The largest joint rotation between frames 0 and 1 is compared with the
-    largest between later neighbours: captured motion moves a few degrees a
-    frame, a calibration frame tens of degrees in one step.
-    """
-    if local_rotations.shape[0] < 4:
-        return 0
-    steps = np.abs(np.einsum("fjc,fjc->fj", local_rotations[1:], local_rotations[:-1]))
-    angles = 2.0 * np.arccos(np.minimum(steps, 1.0)).max(axis=1)
-    typical = float(np.median(angles[1:]))
-    return int(angles[0] > max(math.radians(20.0), 10.0 * typical))
 
 
 def skeleton_mismatch(
@@ -198,13 +184,16 @@ def foot_contacts(
     speed_factor: float,
     shortest_seconds: float = 0.0,
     speeds: np.ndarray | None = None,
+    ground: float | None = None,
 ) -> np.ndarray:
     """(F, …) booleans: a contact point (ankle, toe) at world ``positions`` (F, …, 3), metres, Y up, is planted.
 
     A point is planted at a frame when it is within ``height_factor × leg``
-    metres of its ground level (the 5th percentile of its own height over
-    the clip) and no faster than ``speed_factor × leg`` per second
-    (:func:`point_speeds`, or ``speeds`` when the caller has them). With
+    metres of its ground level (``ground``, metres, when the caller knows the
+    floor; else the 5th percentile of the point's own height over the clip,
+    which a foot that never touches the floor also has) and no faster than
+    ``speed_factor × leg`` per second (:func:`point_speeds`, or ``speeds``
+    when the caller has them). With
     ``shortest_seconds`` > 0, interior runs and gaps shorter than that are
     taken as threshold flicker and flipped (:func:`debounce`). ``leg`` is
     the leg length in metres (:func:`leg_length`).
@@ -215,7 +204,8 @@ def foot_contacts(
     heights = positions[..., 1]
     if heights.shape[0] == 0:
         return np.zeros(heights.shape, dtype=bool)
-    ground = np.percentile(heights, 5.0, axis=0)
+    if ground is None:
+        ground = np.percentile(heights, 5.0, axis=0)
     planted = (heights - ground <= height_factor * leg) & (speeds <= speed_factor * leg)
     shortest = max(1, int(np.rint(shortest_seconds * frames_per_second))) if shortest_seconds > 0.0 else 0
     if shortest > 1:

@@ -31,6 +31,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from vrz_cli.core import quat
+# The bone axes and the swing–twist split are the retargeting's own (retarget_twist), so that the check
+# measures twist about the bones the retarget keeps it about.
+from vrz_cli.core.retarget_twist import axis_in_joint, bone_axes, bone_child, twist_angles
 from vrz_cli.core.skeleton import Skeleton
 
 TWIST_LIMITS_DEG: dict[str, float] = {
@@ -130,17 +133,6 @@ LIMBS = {
 """Effector → (limb root, middle joint, effector), H-Anim names."""
 
 
-def twist_angles(rotations: np.ndarray, axis: np.ndarray) -> np.ndarray:
-    """Twist (radians, [−π, π)) of unit quaternions (…, 4) about the unit ``axis`` (3,) in their own frame.
-
-    The twist of the swing–twist split ``q = swing · twist``, ``twist`` about ``axis``.
-    """
-    axis = np.asarray(axis, dtype=np.float64)
-    axis = axis / np.linalg.norm(axis)
-    along = np.tensordot(rotations[..., :3], axis, axes=([-1], [0]))
-    return quat.wrap_angle(2.0 * np.arctan2(along, rotations[..., 3]))
-
-
 def heading_rotations(world_rotations: np.ndarray, forward_rest: np.ndarray) -> np.ndarray:
     """(F, 4) yaw-only rotations (about +Y) turning the rest forward ``forward_rest`` (3,) to where
     ``world_rotations`` (F, 4, relative to rest) turn it, projected on the floor."""
@@ -163,76 +155,26 @@ def _rest_world(skeleton: Skeleton) -> tuple[np.ndarray, np.ndarray]:
     return rotations[0], positions[0]
 
 
-def _is_descendant(parents: np.ndarray, joint: int, ancestor: int) -> bool:
-    joint = parents[joint]
-    while joint >= 0:
-        if joint == ancestor:
-            return True
-        joint = parents[joint]
-    return False
-
-
-def _bone_child(skeleton: Skeleton, joint: int, mapped: set[int], source_parents=None, pairs=None) -> int | None:
-    """The joint the bone of ``joint`` points at: the nearest mapped descendant (along the spine when
-    there are several), or the first child with a nonzero offset."""
-    positions = skeleton.rest_world_positions()
-    candidates = []
-    stack = [child for child in range(skeleton.joint_count) if skeleton.parents[child] == joint]
-    while stack:
-        child = stack.pop()
-        if child in mapped and np.linalg.norm(positions[child] - positions[joint]) > 1e-6:
-            if pairs is None or _is_descendant(source_parents, pairs[child], pairs[joint]):
-                candidates.append(child)
-            continue
-        stack.extend(c for c in range(skeleton.joint_count) if skeleton.parents[c] == child)
-    if not candidates:
-        offsets = [child for child in range(skeleton.joint_count)
-                   if skeleton.parents[child] == joint and np.linalg.norm(skeleton.rest_translations[child]) > 1e-6]
-        return offsets[0] if offsets else None
-    if len(candidates) == 1:
-        return candidates[0]
-    parent = skeleton.parents[joint]
-    incoming = positions[joint] - positions[parent] if parent >= 0 else np.array([0.0, 1.0, 0.0])
-    incoming = incoming / max(np.linalg.norm(incoming), 1e-12)
-    return max(candidates, key=lambda c: float(np.dot(positions[c] - positions[joint], incoming)
-                                               / np.linalg.norm(positions[c] - positions[joint])))
+def _bone_child(skeleton: Skeleton, joint: int, mapped, source_parents=None, pairs=None) -> int | None:
+    """:func:`vrz_cli.core.retarget_twist.bone_child` (the joint the bone of ``joint`` points at)."""
+    return bone_child(skeleton, joint, mapped, source_parents, pairs)
 
 
 def _axis_in_joint(skeleton: Skeleton, rest_world: np.ndarray, positions: np.ndarray, joint: int, child: int) -> np.ndarray | None:
-    bone = positions[child] - positions[joint]
-    if np.linalg.norm(bone) < 1e-6:
-        return None
-    return quat.rotate(quat.conjugate(rest_world[joint]), bone / np.linalg.norm(bone))
+    """Unit bone direction from ``joint`` to ``child`` in the joint's rest frame (None for a zero-length bone)."""
+    return axis_in_joint(rest_world, positions, joint, child)
 
 
 def measure_twists(source: Track, target: Track, pairs: dict[int, int], limits: Limits) -> tuple[dict, list[str]]:
     """Per mapped target joint: largest |twist| (degrees) of target and source, the largest excess of the
     target's |twist| over the source's at the same frame, and the anatomical limit."""
     frames = source_frames(source, target)
-    target_rest_world, target_positions = _rest_world(target.skeleton)
-    source_rest_world, source_positions = _rest_world(source.skeleton)
-    mapped = set(pairs)
     result, warnings = {}, []
-    for joint in sorted(mapped):
+    for joint, (axis, source_axis) in sorted(bone_axes(source.skeleton, target.skeleton, pairs, target.hanim).items()):
         name = target.hanim[joint] or target.skeleton.joint_names[joint]
-        if target.skeleton.parents[joint] < 0 or target.hanim[joint] == "humanoid_root":
-            continue  # the root's rotation is the whole body's heading, not a twist
-        child = _bone_child(target.skeleton, joint, mapped, source.skeleton.parents, pairs)
-        if child is None:
-            continue
-        axis = _axis_in_joint(target.skeleton, target_rest_world, target_positions, joint, child)
-        if axis is None:
-            continue
         delta = quat.multiply(quat.conjugate(target.skeleton.rest_rotations[joint])[None], target.local_rotations[:, joint])
         target_twist = np.degrees(np.abs(twist_angles(delta, axis)))
         partner = pairs[joint]
-        source_axis = None
-        if child in pairs:
-            source_axis = _axis_in_joint(source.skeleton, source_rest_world, source_positions, partner, pairs[child])
-        if source_axis is None:
-            # No source bone to the same child (a zero-length or end joint): the target's bone direction
-            # at rest, in the source joint's rest frame.
-            source_axis = quat.rotate(quat.conjugate(source_rest_world[partner]), quat.rotate(target_rest_world[joint], axis))
         source_delta = quat.multiply(quat.conjugate(source.skeleton.rest_rotations[partner])[None],
                                      source.local_rotations[frames, partner])
         source_twist = np.degrees(np.abs(twist_angles(source_delta, source_axis)))

@@ -20,15 +20,26 @@ The method:
    change from its aligned rest: ``W_t = W_s · W_s0⁻¹ · C⁻¹ · W_t0``. Joints
    without a partner keep their rest rotation; chains of different length map
    by their mapped ends, the local rotations absorb the difference.
-3. **Root.** The point between the hip joints follows the source's, scaled by
+3. **Reach and twist.** Where arm proportions differ, a two-bone IK brings
+   each wrist to within :data:`REACH_TOLERANCE` arm lengths of the source's
+   place relative to the shoulder (:func:`reach_like_source`). Then every
+   limb joint (not torso and head) keeps its swing and takes the source
+   partner's twist about the bone (:mod:`vrz_cli.core.retarget_twist`): a
+   swing composed from a different rest pose (arms down against a T-pose)
+   adds twist the source never had.
+4. **Root.** The point between the hip joints follows the source's, scaled by
    the leg-length ratio (thigh + shank, target / source) from the ground
    plane; the root keeps its posed offset to it, and the clip moves up or down
-   so its lowest foot reaches the floor (:func:`_root_positions`).
-4. **Footskate cleanup.** Foot contacts are detected from ankle height and
-   speed, thresholds scaled by leg length; during a contact the ankle is
-   pinned at its mean position (blended in and out over a few frames) with the
-   analytical two-bone IK of :mod:`vrz_cli.core.ik`, which keeps each frame's knee
-   swivel, and the foot keeps its world orientation.
+   so its lowest foot (the lowest sole point, with soles) reaches the floor
+   (:func:`_root_positions`).
+5. **Footskate cleanup** (:func:`vrz_cli.core.retarget_feet.cleanup_footskate`).
+   With the target's soles (points of the skinned feet) a foot is planted
+   while its sole is near the floor and its ankle slow; the ankle is then
+   pinned at its mean position (blended in and out over a few frames) and
+   raised or lowered so that the lowest sole point touches the floor, no sole
+   goes below the floor at any frame, and the pelvis comes down where a
+   straight leg cannot reach; analytical two-bone IK (:mod:`vrz_cli.core.ik`),
+   each frame's knee swivel kept, the foot's world rotation kept.
 
 There is no spacetime optimisation.
 """
@@ -42,11 +53,20 @@ import numpy as np
 from vrz_cli.core import ik
 from vrz_cli.core import motion
 from vrz_cli.core import quat
+# The contacts and the footskate cleanup live in retarget_feet; re-exported here, where callers import the method.
+from vrz_cli.core.retarget_feet import (CONTACT_HEIGHT_FACTOR, CONTACT_SPEED_FACTOR, cleanup_footskate, contact_slip,
+                                        detect_contacts, lowest_heights)
+from vrz_cli.core.retarget_twist import bone_axes, transfer_twists
 from vrz_cli.errors import BadDataError
 from vrz_cli.core.skeleton import Skeleton, depth_levels, forward_kinematics, partial_forward_kinematics
 
+__all__ = [
+    "ARM_CHAINS", "CONTACT_HEIGHT_FACTOR", "CONTACT_SPEED_FACTOR", "Correspondence", "FOOT_CHAINS", "FOOT_SUFFIXES",
+    "REACH_TOLERANCE", "alignment_rotations", "cleanup_footskate", "contact_slip", "correspond", "detect_contacts",
+    "foot_joints", "leg_length", "matched_rest_pose", "reach_like_source", "rest_policy", "transfer",
+]
+
 FOOT_CHAINS = {"left": ("l_hip", "l_knee", "l_talocrural"), "right": ("r_hip", "r_knee", "r_talocrural")}
-_BLEND_FRAMES_SECONDS = 0.06
 
 
 @dataclass(frozen=True)
@@ -253,44 +273,18 @@ def foot_joints(hanim_names) -> dict[str, tuple[int, int, int]]:
     return {side: tuple(lookup[name] for name in chain) for side, chain in FOOT_CHAINS.items() if all(name in lookup for name in chain)}
 
 
-CONTACT_HEIGHT_FACTOR = 0.12
-"""An ankle is in contact within this many leg lengths of its ground level (:func:`vrz_cli.core.motion.foot_contacts`).
-
-Looser than the motion graphs' 0.06 (:mod:`vrz_cli.graph.contacts`): the
-footskate cleanup pins every frame an ankle is near the floor, and only the
-ankle is tested (no toe), whose height varies more from heel strike to push-off.
-"""
-
-CONTACT_SPEED_FACTOR = 0.6
-"""An ankle in contact moves no faster than this many leg lengths per second."""
-
-
-def detect_contacts(ankle_positions: np.ndarray, frames_per_second: float, leg: float) -> np.ndarray:
-    """(F,) booleans: the ankle (F, 3), metres, is in contact (:func:`vrz_cli.core.motion.foot_contacts` at the retargeting's thresholds)."""
-    return motion.foot_contacts(ankle_positions, frames_per_second, leg, height_factor=CONTACT_HEIGHT_FACTOR,
-                                speed_factor=CONTACT_SPEED_FACTOR)
-
-
-def contact_slip(ankle_positions: np.ndarray, contacts: np.ndarray, frames_per_second: float) -> float:
-    """Mean horizontal ankle speed (m/s) over consecutive contact frames; 0 without contacts."""
-    both = contacts[1:] & contacts[:-1]
-    if not np.any(both):
-        return 0.0
-    steps = np.diff(ankle_positions[:, [0, 2]], axis=0)[both]
-    return float(np.mean(np.linalg.norm(steps, axis=1)) * frames_per_second)
-
-
 def transfer(source: Skeleton, source_translations: np.ndarray, source_rotations: np.ndarray, target: Skeleton,
              correspondence: Correspondence, *, source_root: int, target_root: int, leg_ratio: float,
              source_ground: float, target_ground: float, source_pose=None, target_hanim=None,
-             legs=None, ground_frames: slice | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """Steps 1–3 of the module docstring: target local translations and rotations (F, Jt, ·).
+             legs=None, ground_frames: slice | None = None, soles=None, floor: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Steps 1–4 of the module docstring: target local translations and rotations (F, Jt, ·).
 
     ``source_pose`` is the source's ``forward_kinematics`` result when the caller has it already.
     ``target_hanim`` are the target's H-Anim joint names (they choose how rest poses align, see
     :func:`matched_rest_pose`); ``legs`` the (left, right) (hip, knee, ankle) joint chains of the source
-    and of the target, which place the root (step 3), with the ground measured over the source
-    frames ``ground_frames`` (all when None).
+    and of the target, which place the root (step 4), with the ground measured over the source
+    frames ``ground_frames`` (all when None). ``soles`` (per foot side, :func:`vrz_cli.core.retarget_feet.foot_soles`)
+    and ``floor`` (metres) let the root stand the lowest sole point, rather than an ankle, on the floor.
     """
     pairs = correspondence.pairs
     frame_count = source_rotations.shape[0]
@@ -332,12 +326,80 @@ def transfer(source: Skeleton, source_translations: np.ndarray, source_rotations
         target_local[:, level] = local
         target_world[:, level] = np.where(mapped_here[None, :, None], target_world[:, level], quat.multiply(parent_world, rest_local))
     translations = np.broadcast_to(target.rest_translations, (frame_count, target.joint_count, 3)).copy()
+    if target_hanim is not None:
+        target_local = reach_like_source(source, source_positions, target, target_local, translations, pairs, target_hanim)
+    # Limbs, clavicles, feet, fingers keep the source's twist about their bones (retarget_twist); torso and head
+    # keep their world orientation, which a twist about the spine would turn away from the source's.
+    names = tuple(target_hanim) if target_hanim is not None else ("",) * target.joint_count
+    twisted = [joint for joint in pairs if rest_policy(names[joint]) != "keep"]
+    target_local = transfer_twists(target, target_local, source, source_rotations, pairs, twisted,
+                                   bone_axes(source, target, pairs, target_hanim))
     translations[:, target_root] = _root_positions(source, source_positions, target, target_local, translations, target_world,
                                                    source_root=source_root, target_root=target_root, leg_ratio=leg_ratio,
                                                    source_ground=source_ground, target_ground=target_ground, legs=legs,
-                                                   ground_frames=ground_frames, toes=_toe_joints(target, target_hanim))
+                                                   ground_frames=ground_frames, toes=_toe_joints(target, target_hanim),
+                                                   soles=soles if soles and floor is not None else None, floor=floor)
     target_local[:, on_mapped_path] = quat.make_continuous(target_local[:, on_mapped_path])
     return translations, target_local
+
+
+ARM_CHAINS = {"left": ("l_shoulder", "l_elbow", "l_radiocarpal"), "right": ("r_shoulder", "r_elbow", "r_radiocarpal")}
+REACH_TOLERANCE = 0.05
+"""A wrist may sit this many arm lengths from the source's (relative to the shoulder) before
+:func:`reach_like_source` moves it."""
+
+
+def reach_like_source(source: Skeleton, source_positions: np.ndarray, target: Skeleton, target_local: np.ndarray,
+                      translations: np.ndarray, pairs: dict[int, int], target_hanim, tolerance: float = REACH_TOLERANCE) -> np.ndarray:
+    """Target local rotations (F, Jt, 4) whose wrists reach as far from the shoulders as the source's, in arm lengths.
+
+    Copying bone directions copies the hand's place only on arms of the same
+    proportions: CMU's upper arm is 58 % of the arm, the debug robot's 50 %, so
+    a bent elbow puts the robot's hand up to 0.16 arm lengths from where the
+    source holds it (in front of the belly rather than at the hip). Where the
+    wrist's offset from the shoulder, divided by the arm length (upper arm +
+    forearm, rest pose), is more than ``tolerance`` from the source's, a two-bone
+    IK (:func:`vrz_cli.core.ik.solve_two_bone`, each frame's elbow swivel kept)
+    moves it to within ``tolerance``; the hand keeps its world rotation. Arms of
+    like proportions are left alone. ``source_positions`` (F, Js, 3) are the
+    source's world positions at the same frames, ``translations`` the target's
+    joint-local translations, metres.
+    """
+    names = tuple(target_hanim)
+    source_rest, target_rest = source.rest_world_positions(), target.rest_world_positions()
+    target_local = target_local.copy()
+    for chain in ARM_CHAINS.values():
+        if not all(name in names for name in chain):
+            continue
+        joints = [names.index(name) for name in chain]
+        if not all(joint in pairs for joint in joints) or target.parents[joints[1]] != joints[0] or target.parents[joints[2]] != joints[1]:
+            continue
+        partners = [pairs[joint] for joint in joints]
+        source_length = sum(np.linalg.norm(source_rest[partners[k + 1]] - source_rest[partners[k]]) for k in range(2))
+        target_length = sum(np.linalg.norm(target_rest[joints[k + 1]] - target_rest[joints[k]]) for k in range(2))
+        if source_length < 1e-9 or target_length < 1e-9:
+            continue
+        world_rotations, world_positions = partial_forward_kinematics(target.parents, target_local, translations, joints)
+        shoulder, elbow, wrist = (world_positions[:, joint] for joint in joints)
+        wanted = (source_positions[:, partners[2]] - source_positions[:, partners[0]]) / source_length
+        offset = (wrist - shoulder) / target_length
+        error = np.linalg.norm(offset - wanted, axis=-1)
+        active = np.flatnonzero(error > tolerance)
+        if active.size == 0:
+            continue
+        share = (1.0 - tolerance / error[active])[:, None]
+        goal = shoulder[active] + target_length * (offset[active] + share * (wanted[active] - offset[active]))
+        parent = target.parents[joints[0]]
+        solution = ik.solve_two_bone(
+            shoulder[active], elbow[active], wrist[active], world_rotations[active, joints[0]], world_rotations[active, joints[1]],
+            goal, pole_direction=np.broadcast_to(np.array([0.0, 0.0, -1.0]), goal.shape),
+            goal_rotation=world_rotations[active, joints[2]],
+            parent_world_rotation=world_rotations[active, parent] if parent >= 0 else None,
+        )
+        target_local[active, joints[0]] = solution.hip_local_rotation
+        target_local[active, joints[1]] = solution.knee_local_rotation
+        target_local[active, joints[2]] = solution.ankle_local_rotation
+    return target_local
 
 
 def _toe_joints(target: Skeleton, target_hanim) -> tuple[int, ...]:
@@ -347,8 +409,8 @@ def _toe_joints(target: Skeleton, target_hanim) -> tuple[int, ...]:
 
 
 def _root_positions(source, source_positions, target, target_local, translations, target_world, *, source_root, target_root,
-                    leg_ratio, source_ground, target_ground, legs, ground_frames, toes=()) -> np.ndarray:
-    """(F, 3) local translation of the target root: step 3 of the module docstring.
+                    leg_ratio, source_ground, target_ground, legs, ground_frames, toes=(), soles=None, floor=None) -> np.ndarray:
+    """(F, 3) local translation of the target root: step 4 of the module docstring.
 
     With ``legs``, the point midway between the hip joints follows the
     source's, scaled by the leg ratio from the ground, and the root goes where
@@ -375,8 +437,15 @@ def _root_positions(source, source_positions, target, target_local, translations
         _, posed = partial_forward_kinematics(target.parents, target_local, translations, joints)
         hip_middle = 0.5 * (posed[:, target_legs[0][0]] + posed[:, target_legs[1][0]])
         lead = posed[:, target_root] - hip_middle
-        rest_heights = target.rest_world_positions()[feet, 1] - target_ground
-        clearance = np.min(posed[:, feet, 1] - hip_middle[:, None, 1] - rest_heights[None], axis=1)
+        if soles:
+            # The lowest sole point of either foot, relative to the hips, as if the floor were at target_ground.
+            sole_joints = sorted({int(joint) for sole in soles.values() for joint in np.unique(sole.joints)})
+            sole_pose = partial_forward_kinematics(target.parents, target_local, translations, sole_joints + joints)
+            lowest = np.min([lowest_heights(sole, *sole_pose) for sole in soles.values()], axis=0)
+            clearance = lowest - hip_middle[:, 1] - (floor - target_ground)
+        else:
+            rest_heights = target.rest_world_positions()[feet, 1] - target_ground
+            clearance = np.min(posed[:, feet, 1] - hip_middle[:, None, 1] - rest_heights[None], axis=1)
     else:
         follow = source_positions[:, source_root]
         lead = 0.0
@@ -395,50 +464,3 @@ def _root_positions(source, source_positions, target, target_local, translations
     # world position in the parent's frame, which keeps its rest pose.
     _, parent_positions = partial_forward_kinematics(target.parents, target_local, translations, [root_parent])
     return quat.rotate(quat.conjugate(target_world[:, root_parent]), scaled - parent_positions[:, root_parent])
-
-
-def cleanup_footskate(target: Skeleton, translations: np.ndarray, rotations: np.ndarray, feet: dict[str, tuple[int, int, int]],
-                      frames_per_second: float, leg: float, ground: float, *, pole=(0.0, 0.0, 1.0),
-                      pose=None) -> tuple[np.ndarray, dict[str, np.ndarray]]:
-    """Pin the ankles during detected contacts with two-bone IK; returns new rotations and the contacts.
-
-    ``pose`` is ``forward_kinematics`` of the input when the caller has it already.
-    """
-    rotations = rotations.copy()
-    world_rotations, world_positions = pose if pose is not None else forward_kinematics(target.parents, rotations, translations)
-    contacts: dict[str, np.ndarray] = {}
-    blend = max(1, int(round(_BLEND_FRAMES_SECONDS * frames_per_second)))
-    frame_count = rotations.shape[0]
-    for side, (hip, knee, ankle) in feet.items():
-        ankle_positions = world_positions[:, ankle]
-        flags = detect_contacts(ankle_positions, frames_per_second, leg)
-        contacts[side] = flags
-        if not np.any(flags):
-            continue
-        goals = ankle_positions.copy()
-        weights = np.zeros(frame_count)
-        edges = np.flatnonzero(np.diff(np.concatenate(([0], flags.astype(np.int8), [0]))))
-        for start, stop in zip(edges[0::2], edges[1::2]):
-            pinned = ankle_positions[start:stop].mean(axis=0)
-            lower, upper = max(0, start - blend), min(frame_count, stop + blend)
-            frames = np.arange(lower, upper)
-            ramp = np.clip(np.minimum(frames - (start - blend), (stop - 1 + blend) - frames) / blend, 0.0, 1.0)
-            ramp = ramp * ramp * (3.0 - 2.0 * ramp)
-            stronger = ramp > weights[frames]
-            weights[frames[stronger]] = ramp[stronger]
-            goals[frames[stronger]] = pinned
-        active = np.flatnonzero(weights > 0)
-        goal = ankle_positions[active] + weights[active, None] * (goals[active] - ankle_positions[active])
-        parent = target.parents[hip]
-        parent_world = world_rotations[active, parent] if parent >= 0 else None
-        solution = ik.solve_two_bone(
-            world_positions[active, hip], world_positions[active, knee], ankle_positions[active],
-            world_rotations[active, hip], world_rotations[active, knee], goal,
-            pole_direction=np.broadcast_to(np.asarray(pole, dtype=np.float64), goal.shape),
-            goal_rotation=world_rotations[active, ankle], parent_world_rotation=parent_world,
-        )
-        rotations[active, hip] = solution.hip_local_rotation
-        rotations[active, knee] = solution.knee_local_rotation
-        if solution.ankle_local_rotation is not None:
-            rotations[active, ankle] = solution.ankle_local_rotation
-    return quat.make_continuous(rotations), contacts

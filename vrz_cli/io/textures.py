@@ -1,9 +1,11 @@
-"""Texture images for USD: decoding, conversion to PNG/JPEG, downscaling and thumbnails.
+"""Texture images for USD and glTF: decoding, conversion, downscaling and thumbnails.
 
 USD renderers (Storm, RenderMan, Omniverse …) read PNG and JPEG everywhere;
 glTF files may carry WebP (``EXT_texture_webp``), KTX2 (``KHR_texture_basisu``)
 or other formats. :func:`convert_for_usd` keeps PNG and JPEG byte for byte
-and converts anything else that OpenImageIO can read to PNG.
+and converts anything else that OpenImageIO can read to PNG; a WebP source is
+also kept beside that PNG (``<name>.webp``, :func:`kept_source`), so that an
+export can write the format that came in (:func:`gltf_image`).
 
 Pixels are numpy arrays ``(height, width, channels)``, row 0 at the **top**
 of the image (the file order; glTF's UV origin is the top-left corner too),
@@ -47,8 +49,12 @@ __all__ = [
     "MAX_IMAGE_PIXELS",
     "MIME_EXTENSIONS",
     "check_image_pixels",
+    "TEXTURE_MODES",
     "convert_for_usd",
+    "gltf_image",
     "image_dimensions",
+    "kept_source",
+    "png_for_gltf",
     "read_image",
     "sniff_mime_type",
     "thumbnail",
@@ -68,7 +74,14 @@ MIME_EXTENSIONS = {
     "image/vnd.radiance": ".hdr",
 }
 _USD_NATIVE = {"image/png": ".png", "image/jpeg": ".jpg"}
-_WRITE_EXTENSIONS = {".png": "png", ".jpg": "jpeg", ".jpeg": "jpeg"}
+# Source formats glTF can carry (through an extension) but USD renderers cannot
+# read: kept beside the PNG written for USD, for exports that keep the source format.
+_KEPT_SOURCES = {"image/webp": ".webp"}
+_WRITE_EXTENSIONS = {".png": "png", ".jpg": "jpeg", ".jpeg": "jpeg", ".webp": "webp"}
+TEXTURE_MODES = ("keep", "png", "webp")
+"""How ``export-gltf`` embeds textures: the format that came in, all PNG, or all WebP."""
+WEBP_QUALITY = 90
+"""Lossy WebP quality for colour maps; data maps (normals, roughness …) are written lossless."""
 # OpenImageIO colour-space names written into the file: "srgb" tags PNGs with
 # the sRGB chunk, "raw" writes no colour chunk (normal, roughness, data maps).
 COLOR_SPACES = {"srgb": "srgb_rec709_scene", "raw": "raw"}
@@ -342,25 +355,31 @@ def _validated_pixels(pixels: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(pixels)
 
 
-def write_texture(pixels: np.ndarray, path: str | os.PathLike, *, color_space: str = "srgb") -> Path:
-    """Write ``(H, W, C)`` pixels as PNG or JPEG, chosen by the extension, atomically.
+def write_texture(pixels: np.ndarray, path: str | os.PathLike, *, color_space: str = "srgb",
+                  webp_quality: int | None = None) -> Path:
+    """Write ``(H, W, C)`` pixels as PNG, JPEG or WebP, chosen by the extension, atomically.
 
     PNG stores uint8 as 8-bit and uint16 as 16-bit, losslessly; float pixels
     are clamped to [0, 1] and stored as 8-bit. JPEG (quality 95, no alpha)
-    stores 8-bit gray or RGB. ``color_space`` is ``"srgb"`` for colour maps or
-    ``"raw"`` for data maps (no colour chunk in the PNG). Same pixels give
-    byte-identical files.
+    stores 8-bit gray or RGB. WebP stores 8-bit RGB or RGBA (gray is expanded
+    to RGB, 16-bit values reduced to 8 bits), lossless unless
+    ``webp_quality`` (1…100) asks for lossy; libwebp drops the colour of
+    fully transparent pixels either way. ``color_space`` is ``"srgb"``
+    for colour maps or ``"raw"`` for data maps (no colour chunk in the PNG).
+    Same pixels give byte-identical files.
     """
     path = Path(path)
     extension = path.suffix.lower()
     if extension not in _WRITE_EXTENSIONS:
-        raise UsageError(f"texture path must end in .png, .jpg or .jpeg, got {path.name!r}", where=path)
+        raise UsageError(f"texture path must end in .png, .jpg, .jpeg or .webp, got {path.name!r}", where=path)
     if color_space not in COLOR_SPACES:
         raise UsageError(f"color_space must be one of {sorted(COLOR_SPACES)!r}, got {color_space!r}")
     pixels = _validated_pixels(pixels)
     if pixels.dtype.kind == "f":
         pixels = np.round(_unit_range(pixels) * 255.0).astype(np.uint8)
     file_format = _WRITE_EXTENSIONS[extension]
+    if file_format == "webp":
+        pixels = _webp_pixels(pixels)
     if file_format == "jpeg":
         if pixels.shape[2] in (2, 4):
             raise UsageError(f"JPEG cannot store alpha; {pixels.shape[2]}-channel pixels need a .png path", where=path)
@@ -373,6 +392,11 @@ def write_texture(pixels: np.ndarray, path: str | os.PathLike, *, color_space: s
     spec.attribute("oiio:ColorSpace", COLOR_SPACES[color_space])
     if file_format == "jpeg":
         spec.attribute("Compression", f"jpeg:{JPEG_QUALITY}")
+    if file_format == "webp":
+        if webp_quality is not None and (isinstance(webp_quality, bool) or not isinstance(webp_quality, int)
+                                         or not 1 <= webp_quality <= 100):
+            raise UsageError(f"webp_quality must be 1…100 or None (lossless), got {webp_quality!r}")
+        spec.attribute("Compression", "lossless" if webp_quality is None else f"webp:{webp_quality}")
     with atomic_output(path) as temporary:
         output = oiio.ImageOutput.create(str(temporary))
         if output is None or not output.open(str(temporary), spec):
@@ -384,6 +408,18 @@ def write_texture(pixels: np.ndarray, path: str | os.PathLike, *, color_space: s
         if not written:
             raise BadDataError(f"cannot write texture: {message}", where=path)
     return path
+
+
+def _webp_pixels(pixels: np.ndarray) -> np.ndarray:
+    """8-bit RGB or RGBA pixels for WebP, which stores nothing else."""
+    if pixels.dtype == np.uint16:
+        pixels = np.round(pixels.astype(np.float64) / 257.0).astype(np.uint8)
+    channels = pixels.shape[2]
+    if channels == 1:
+        pixels = np.repeat(pixels, 3, axis=2)
+    elif channels == 2:
+        pixels = np.concatenate((np.repeat(pixels[:, :, :1], 3, axis=2), pixels[:, :, 1:]), axis=2)
+    return np.ascontiguousarray(pixels)
 
 
 def _unit_range(pixels: np.ndarray) -> np.ndarray:
@@ -464,7 +500,10 @@ def convert_for_usd(
     and the longer side exceeds it; then they are resampled (Lanczos-3, aspect
     ratio kept) and written in their own format. Every other format
     (``image/webp``, KTX2 or DDS where OpenImageIO reads them …) is decoded and
-    written as PNG, downscaled the same way. ``mime`` may be None (sniffed).
+    written as PNG, downscaled the same way; a WebP is also kept as
+    ``out_dir/name.webp`` (its bytes as they came, or re-encoded at the
+    downscaled size), for exports that keep the source format
+    (:func:`kept_source`). ``mime`` may be None (sniffed).
     ``color_space`` (``"srgb"`` / ``"raw"``) tags converted PNGs. An image of
     more than ``max_pixels`` pixels is refused from its header, copied or
     not. Returns the path written.
@@ -504,7 +543,110 @@ def convert_for_usd(
     if pixels.dtype.kind == "f":
         # HDR sources: PNG has no float storage, 16 bits keep the most.
         pixels = np.round(_unit_range(pixels) * 65535.0).astype(np.uint16)
+    if mime in _KEPT_SOURCES:
+        kept = out_dir / f"{name}{_KEPT_SOURCES[mime]}"
+        if (height, width) == pixels.shape[:2]:
+            write_bytes(kept, image_bytes)
+        else:
+            write_texture(pixels, kept, color_space=color_space,
+                          webp_quality=WEBP_QUALITY if color_space == "srgb" else None)
     return write_texture(pixels, out_dir / f"{name}.png", color_space=color_space)
+
+
+def kept_source(texture_path: str | os.PathLike) -> tuple[Path, str] | None:
+    """The source image kept beside a converted USD texture (``body.png`` → ``body.webp``) and its MIME type.
+
+    None when there is none: the texture came as PNG or JPEG, or from a
+    format that is not kept. The kept file must be a regular file whose
+    bytes are the format its name says.
+    """
+    path = Path(texture_path)
+    if path.suffix.lower() != ".png":
+        return None
+    for mime, extension in _KEPT_SOURCES.items():
+        candidate = path.with_suffix(extension)
+        if candidate.is_file() and not candidate.is_symlink():
+            head = read_regular_file(candidate, what=f"image file {candidate.name!r}", max_bytes=MAX_IMAGE_FILE_BYTES)
+            if sniff_mime_type(head) == mime:
+                return candidate, mime
+            logger.warning("%s: not %s data; the PNG beside it is used", candidate, mime)
+    return None
+
+
+# PNG chunks of colour-space information. glTF says viewers must ignore them
+# (images are sRGB or linear by their use), and the Khronos validator warns
+# about iCCP, and about gAMA/cHRM values other than sRGB's. pHYs with unequal
+# densities (non-square pixels) is warned about too.
+_PNG_COLOUR_CHUNKS = frozenset({b"iCCP", b"gAMA", b"cHRM"})
+
+
+def png_for_gltf(png_bytes: bytes) -> bytes:
+    """The PNG without the chunks glTF tells viewers to ignore (iCCP, gAMA, cHRM, non-square pHYs).
+
+    Every other chunk, the pixel data above all, is kept byte for byte
+    (chunk CRCs cover one chunk each, so they stay valid). A file whose
+    chunk structure does not parse is returned unchanged.
+    """
+    data = bytes(png_bytes)
+    if not data.startswith(b"\x89PNG\r\n\x1a\n"):
+        return data
+    parts = [data[:8]]
+    offset, dropped = 8, False
+    while offset + 12 <= len(data):
+        (length,) = struct.unpack(">I", data[offset:offset + 4])
+        kind = data[offset + 4:offset + 8]
+        end = offset + 12 + length
+        if end > len(data):
+            return data
+        if kind in _PNG_COLOUR_CHUNKS or (kind == b"pHYs" and length == 9
+                                          and data[offset + 8:offset + 12] != data[offset + 12:offset + 16]):
+            dropped = True
+        else:
+            parts.append(data[offset:end])
+        offset = end
+        if kind == b"IEND":
+            break
+    return b"".join(parts) if dropped else data
+
+
+def gltf_image(texture_path: str | os.PathLike, mode: str = "keep", *, color_space: str = "srgb",
+               max_pixels: int = MAX_IMAGE_PIXELS) -> tuple[bytes, str]:
+    """The bytes and MIME type to embed in a glTF for the asset texture at ``texture_path``.
+
+    ``mode`` (:data:`TEXTURE_MODES`): ``"keep"`` embeds the format that came
+    in, the source kept beside the texture (:func:`kept_source`, e.g. WebP)
+    or else the texture itself (PNG, JPEG); ``"png"`` embeds PNG (JPEG and
+    WebP decoded and written losslessly); ``"webp"`` embeds WebP (a kept
+    WebP as it is, anything else encoded: lossy at :data:`WEBP_QUALITY` for
+    ``color_space="srgb"``, lossless for ``"raw"`` data maps). PNGs lose
+    only the colour chunks glTF ignores (:func:`png_for_gltf`).
+    """
+    if mode not in TEXTURE_MODES:
+        raise UsageError(f"textures must be one of {TEXTURE_MODES!r}, got {mode!r}", parameters=("textures",))
+    if color_space not in COLOR_SPACES:
+        raise UsageError(f"color_space must be one of {sorted(COLOR_SPACES)!r}, got {color_space!r}")
+    path = Path(texture_path)
+    kept = kept_source(path) if mode in ("keep", "webp") else None
+    if kept is not None:
+        return read_regular_file(kept[0], what=f"image file {kept[0].name!r}", max_bytes=MAX_IMAGE_FILE_BYTES), kept[1]
+    data = read_regular_file(path, what=f"image file {path.name!r}", max_bytes=MAX_IMAGE_FILE_BYTES)
+    mime = sniff_mime_type(data)
+    if mode == "keep" and mime in _USD_NATIVE:
+        return (png_for_gltf(data) if mime == "image/png" else data), mime
+    if mode == "png" and mime == "image/png":
+        return png_for_gltf(data), mime
+    if mode == "webp" and mime == "image/webp":
+        return data, mime
+    pixels, _ = read_image(data, mime, max_pixels=max_pixels)
+    if pixels.dtype.kind == "f":
+        pixels = np.round(_unit_range(pixels) * (255.0 if mode == "webp" else 65535.0)).astype(
+            np.uint8 if mode == "webp" else np.uint16)
+    target = "webp" if mode == "webp" else "png"
+    with tempfile.TemporaryDirectory(prefix="vrz-image-") as folder:
+        written = write_texture(pixels, Path(folder) / f"image.{target}", color_space=color_space,
+                                webp_quality=WEBP_QUALITY if target == "webp" and color_space == "srgb" else None)
+        encoded = written.read_bytes()
+    return (encoded, "image/webp") if target == "webp" else (png_for_gltf(encoded), "image/png")
 
 
 def thumbnail(path: str | os.PathLike, out_path: str | os.PathLike, size: int = 128, *,

@@ -139,7 +139,11 @@ def _summary(asset: Asset) -> dict:
             summary["sites"].append({"name": prim.GetName(), "joint": prim.GetAttribute("hanim:joint").Get(),
                                      "kind": prim.GetAttribute("hanim:siteKind").Get()})
         elif prim.GetTypeName() == ACTION_LINE:
-            summary["muscles"].append({"path": relative, "shape": prim.GetAttribute("muscle:shape").Get()})
+            from vrz_cli.usd.muscle_bake import muscle_outputs
+
+            # restLength in stage units, force range in N over the baked samples (None before vrz bake-muscles).
+            summary["muscles"].append({"path": relative, "name": prim.GetName(), "shape": prim.GetAttribute("muscle:shape").Get(),
+                                       **muscle_outputs(prim)})
         elif prim.GetTypeName() == SPEECH:
             summary["speech"].append({"path": relative, "text": prim.GetAttribute("speech:text").Get(),
                                       "engine": prim.GetAttribute("speech:engine").Get()})

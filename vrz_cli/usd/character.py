@@ -110,7 +110,10 @@ def write_motion_layer(asset: Asset, character: Character) -> None:
         first_clip = None
         for clip in character.clips:
             clip_path = root_path.AppendChild(MOTION_SCOPE).AppendChild(clip.name)
-            animation = write_animation(stage, clip_path, joint_paths, clip.translations, clip.rotations, clip.scales)
+            # Only the joints the clip drives are keyed; UsdSkel holds the others at their rest transform.
+            keyed = list(range(len(joint_paths))) if clip.joints is None else list(clip.joints)
+            animation = write_animation(stage, clip_path, [joint_paths[joint] for joint in keyed],
+                                        clip.translations[:, keyed], clip.rotations[:, keyed], clip.scales[:, keyed])
             if tokens and clip.blend_shape_weights is not None:
                 animation.CreateBlendShapesAttr(Vt.TokenArray(tokens))
                 weights_attribute = animation.CreateBlendShapeWeightsAttr()
@@ -121,6 +124,8 @@ def write_motion_layer(asset: Asset, character: Character) -> None:
             prim.SetCustomDataByKey("vrz:sourceName", clip.source_name)
             prim.SetCustomDataByKey("vrz:framesPerSecond", float(character.frames_per_second))
             prim.SetCustomDataByKey("vrz:frameCount", int(clip.frame_count))
+            if len(clip.source_animations) > 1:
+                prim.SetCustomDataByKey("vrz:sourceAnimations", Vt.IntArray(list(clip.source_animations)))
             first_clip = first_clip or clip_path
         if first_clip is not None:
             skel_prim = stage.OverridePrim(root_path.AppendChild(SKELETON_PRIM))

@@ -231,6 +231,67 @@ class ActionLineRule(PrimRule):
                     yield where, "error", f"{relationship} targets {str(target)!r}, which is not an HAnimSite"
 
 
+class ActionLineAttachmentRule(PrimRule):
+    """An ActionLine's sites are muscle attachments, consecutive points differ, and muscle:geometry is a Mesh."""
+
+    name = "action-line-attachments"
+    applies_to = ACTION_LINE
+
+    def applies(self, prim):
+        return prim.GetTypeName() == ACTION_LINE
+
+    def check(self, prim, context):
+        where = str(prim.GetPath())
+        targets = []
+        for relationship in ("muscle:origin", "muscle:viaPoints", "muscle:insertion"):
+            targets += prim.GetRelationship(relationship).GetTargets() if prim.GetRelationship(relationship) else []
+        for target in targets:
+            site = context.stage.GetPrimAtPath(target)
+            if site and site.GetTypeName() == HANIM_SITE and site.GetAttribute("hanim:siteKind").Get() != "muscleAttachment":
+                yield where, "warning", f"site {str(target)!r} is a {site.GetAttribute('hanim:siteKind').Get()!r} site, not a muscleAttachment"
+        for first, second in zip(targets, targets[1:]):
+            if first == second:
+                yield where, "error", f"site {str(first)!r} follows itself on the path (a zero-length segment)"
+        geometry = prim.GetRelationship("muscle:geometry").GetTargets() if prim.GetRelationship("muscle:geometry") else []
+        for target in geometry:
+            mesh = context.stage.GetPrimAtPath(target)
+            if not mesh or not mesh.IsA(UsdGeom.Mesh):
+                yield where, "error", f"muscle:geometry targets {str(target)!r}, which is not a Mesh"
+
+
+class MuscleSamplesRule(PrimRule):
+    """Baked ActionLine outputs: lengths finite and > 0, forces finite, scales with product 1, one set of times."""
+
+    name = "muscle-samples"
+    applies_to = ACTION_LINE
+
+    def applies(self, prim):
+        return prim.GetTypeName() == ACTION_LINE
+
+    def check(self, prim, context):
+        where = str(prim.GetPath())
+        attributes = {name: prim.GetAttribute(name) for name in ("muscle:length", "muscle:force", "muscle:scale")}
+        times = {name: tuple(attribute.GetTimeSamples()) if attribute else () for name, attribute in attributes.items()}
+        if not any(times.values()):
+            return
+        if len(set(times.values())) > 1:
+            counts = ", ".join(f"{name} {len(value)}" for name, value in times.items())
+            yield where, "error", f"baked outputs have different time samples ({counts})"
+        lengths = np.array([attributes["muscle:length"].Get(t) for t in times["muscle:length"]], dtype=np.float64)
+        forces = np.array([attributes["muscle:force"].Get(t) for t in times["muscle:force"]], dtype=np.float64)
+        scales = np.array([attributes["muscle:scale"].Get(t) for t in times["muscle:scale"]], dtype=np.float64).reshape(-1, 3)
+        if lengths.size and not np.all(np.isfinite(lengths) & (lengths > 0)):
+            frame = int(np.flatnonzero(~(np.isfinite(lengths) & (lengths > 0)))[0])
+            yield where, "error", f"muscle:length is {lengths[frame]!r} at time {times['muscle:length'][frame]!r}"
+        if forces.size and not np.all(np.isfinite(forces)):
+            yield where, "error", "muscle:force has values that are not numbers"
+        if scales.size:
+            worst = float(np.max(np.abs(np.prod(scales, axis=1) - 1.0)))
+            # float3 samples: products of three float32 values are 1 to a few 1e-7.
+            if not np.isfinite(worst) or worst > 1e-5:
+                yield where, "error", f"muscle:scale does not preserve volume (product off 1 by {worst:.3g})"
+
+
 class SpeechRule(PrimRule):
     """A Speech prim: phone arrays of one length, phone times (seconds) ordered, one viseme per phone."""
 
@@ -328,6 +389,8 @@ RULES: list[StageRule | PrimRule] = [
     HumanoidRule(),
     SiteRule(),
     ActionLineRule(),
+    ActionLineAttachmentRule(),
+    MuscleSamplesRule(),
     SpeechRule(),
     MotionGraphRule(),
     SkinRule(),

@@ -22,11 +22,12 @@ HANIM_HUMANOID_API = "HAnimHumanoidAPI"
 VISEME_SET_API = "VisemeSetAPI"
 HANIM_SITE = "HAnimSite"
 ACTION_LINE = "ActionLine"
+WRAP_OBJECT = "WrapObject"
 SPEECH = "Speech"
 MOTION_GRAPH = "MotionGraph"
 
 API_SCHEMAS = (HANIM_HUMANOID_API, VISEME_SET_API)
-TYPED_SCHEMAS = (HANIM_SITE, ACTION_LINE, SPEECH, MOTION_GRAPH)
+TYPED_SCHEMAS = (HANIM_SITE, ACTION_LINE, WRAP_OBJECT, SPEECH, MOTION_GRAPH)
 
 # The schema sources of a source checkout: ``<repo>/schemas/usd``.
 SOURCE_SCHEMA_DIR = Path(__file__).resolve().parents[2] / "schemas" / "usd"

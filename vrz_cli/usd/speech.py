@@ -31,7 +31,9 @@ the stage's current EditTarget (the speech layer's controller).
   ``oculus15``) and the kind of targets in customData
   ``vrz:targetConvention``; and with :func:`add_face` the parametric head of
   :mod:`vrz_cli.speech.face` at ``<Root>/SpeechFace``, rigidly skinned to the
-  head joint, with its BlendShape prims and its VisemeSetAPI.
+  head joint, with its BlendShape prims, its VisemeSetAPI and its materials
+  (skin, lips, mouth, tongue, teeth, eyes) under ``<Root>/SpeechFaceMaterials``,
+  bound per face subset.
 """
 
 from __future__ import annotations
@@ -46,10 +48,11 @@ from pxr import Sdf, UsdGeom, UsdMedia, UsdSkel, Vt
 from vrz_cli.core.skeleton import forward_kinematics, trs_matrices
 from vrz_cli.errors import BadDataError
 from vrz_cli.speech import face as face_geometry
+from vrz_cli.speech.character_visemes import character_viseme_mapping
 from vrz_cli.speech.visemes import (
-    VISEMES_15, FaceTargets, missing_visemes, utterance_phone_visemes, viseme_mapping_for, viseme_set_mapping,
+    VISEMES_15, FaceTargets, missing_visemes, utterance_phone_visemes, viseme_set_mapping,
 )
-from vrz_cli.usd.integument import read_skinned_mesh, write_skinned_mesh
+from vrz_cli.usd.integument import read_skinned_mesh, write_material, write_skinned_mesh
 from vrz_cli.usd.schemas import HANIM_SITE, SPEECH, VISEME_SET_API
 from vrz_cli.usd.skel import bind_transforms, read_skeleton
 
@@ -154,13 +157,25 @@ def face_targets(mesh_prim) -> FaceTargets:
         convention = str(mesh_prim.GetCustomDataByKey("vrz:targetConvention") or vocabulary)
         authored = True
     else:
-        convention, found, _ = viseme_mapping_for(blend_shapes)
-        mapping = {viseme: tuple((str(target), float(weight)) for target, weight in found[viseme]) for viseme in VISEMES_15}
+        found = character_viseme_mapping(blend_shapes, expressions=_expressions(mesh_prim))
+        convention, mapping = found.convention, dict(found.mapping)
         authored = False
     defaults_attribute = mesh_prim.GetAttribute("vrz:defaultBlendShapeWeights")
     defaults = tuple(float(value) for value in (defaults_attribute.Get() or [])) if defaults_attribute else ()
     return FaceTargets(str(mesh_prim.GetPath()), blend_shapes, MappingProxyType(mapping), missing_visemes(mapping),
                        authored, convention, generated, defaults if len(defaults) == len(blend_shapes) else ())
+
+
+def _expressions(mesh_prim) -> dict[str, list[tuple[str, float]]]:
+    """The VRM expressions an import kept on ``mesh_prim`` (``vrz:expression*``): ``{name: [(blend shape, weight)]}``."""
+    columns = [mesh_prim.GetAttribute(f"vrz:expression{kind}") for kind in ("Names", "Targets", "Weights")]
+    values = [list(attribute.Get() or []) if attribute else [] for attribute in columns]
+    if not values[0] or not len(values[0]) == len(values[1]) == len(values[2]):
+        return {}
+    expressions: dict[str, list[tuple[str, float]]] = {}
+    for name, target, weight in zip(*values):
+        expressions.setdefault(str(name), []).append((str(target), float(weight)))
+    return expressions
 
 
 def has_generated_face(stage) -> bool:
@@ -222,10 +237,16 @@ def write_face(stage, mesh_path, skel_path, face):
 
     The mesh is marked ``vrz:generatedFace`` and gets its BlendShape children,
     ``skel:blendShapes`` and ``skel:blendShapeTargets``; authoring goes to the
-    stage's current EditTarget. The VisemeSetAPI is the caller's (see
-    :func:`apply_viseme_set`). Returns the UsdGeom.Mesh.
+    stage's current EditTarget. Its materials (skin, lips, teeth, eyes …) go
+    to a ``<mesh name>Materials`` scope beside it. The VisemeSetAPI is the
+    caller's (see :func:`apply_viseme_set`). Returns the UsdGeom.Mesh.
     """
-    return write_skinned_mesh(stage, mesh_path, skel_path, face, custom_data={"vrz:generatedFace": True})
+    mesh_path = Sdf.Path(str(mesh_path))
+    scope = UsdGeom.Scope.Define(stage, mesh_path.GetParentPath().AppendChild(mesh_path.name + "Materials")).GetPath()
+    material_paths = [write_material(stage, scope.AppendChild(material.name), material).GetPath()
+                      for material in face.materials]
+    return write_skinned_mesh(stage, mesh_path, skel_path, face, material_paths=material_paths,
+                              custom_data={"vrz:generatedFace": True})
 
 
 def add_face(stage, skel_prim, other_meshes, up_axis: str | None = None, face_options=None) -> FaceTargets:

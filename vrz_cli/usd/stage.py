@@ -70,7 +70,8 @@ INTEGUMENT_USDC_VALUES = 300_000
 
 ASSET_MARKER = ("vrz", "asset", 1)
 """The root layer's customLayerData entry that marks a vrz asset: ``vrz = {int asset = 1}``."""
-KNOWN_FILES = frozenset({"speech.wav", "retarget-report.json"})
+KNOWN_FILES = frozenset({"speech.wav", "retarget-report.json", "muscle-report.png", "muscle-report.csv",
+                         "track-report.json"})
 """Files besides layers that steps write into an asset folder."""
 KNOWN_FOLDERS = frozenset({"textures"})
 """Folders that steps write into an asset folder."""

@@ -21,7 +21,8 @@
   blend shapes; viseme mappings where the targets (or VRM expressions) look
   like visemes.
 * **Clips** (:mod:`vrz_cli.io.gltf.animation`): one per glTF animation,
-  resampled onto the frame grid.
+  resampled onto the frame grid; animations on one timeline that drive
+  different nodes are merged (``merge_animations``).
 
 Spaces and units. glTF is metres, Y up, right-handed, and **skel space is
 glTF's scene space**. Quaternions are x, y, z, w. UsdSkel skins with
@@ -95,7 +96,10 @@ class ReadOptions:
     image URIs may be read (by default a URI that leaves the file's folder,
     by an absolute path, ``..`` or a symbolic link, is refused).
     ``max_image_pixels``: the most pixels (width × height) an image may
-    declare in its header (default 8192 × 8192).
+    declare in its header (default 8192 × 8192). ``merge_animations``:
+    ``auto`` merges animations that share one time span and drive different
+    nodes into one clip, ``never`` keeps one clip per animation, ``all``
+    makes one clip of all (:func:`vrz_cli.io.gltf.animation.animation_groups`).
     """
 
     convention: str | None = None
@@ -105,6 +109,7 @@ class ReadOptions:
     uv: str = "keep"
     allow_outside: tuple[Path, ...] = ()
     max_image_pixels: int = MAX_IMAGE_PIXELS
+    merge_animations: str = "auto"
 
 
 SUPPORTED_EXTENSIONS = frozenset({
@@ -361,7 +366,8 @@ def _read_character(path: Path, options: ReadOptions) -> Character:
         first += len(entry["tokens"])
     frames_per_second = frame_rate(doc, options.frames_per_second)
     clips = read_clips(doc, joint_of_node, (node_translations, node_rotations, node_scales), plan, joint_nodes,
-                        {node: slot for node, slot in weight_slots.items() if slot[1]}, default_weights, frames_per_second)
+                        {node: slot for node, slot in weight_slots.items() if slot[1]}, default_weights, frames_per_second,
+                        merge=options.merge_animations, joint_parents=skeleton.parents)
 
     mesh_of_gltf_mesh: dict[int, list[int]] = {}
     mesh_of_node: dict[int, int] = {}

@@ -95,7 +95,8 @@ class ImageTable:
     Each image gets a unique file stem; PNG and JPEG keep their format, every
     other format (WebP …) is converted to PNG, so the asset path is known as
     soon as the bytes are (the format is sniffed from them, as
-    :func:`vrz_cli.io.textures.convert_for_usd` does). With ``max_pixels`` an
+    :func:`vrz_cli.io.textures.convert_for_usd` does, which also keeps a WebP
+    source beside its PNG for exports that keep the format). With ``max_pixels`` an
     image whose header declares more pixels is refused as it is loaded, so
     nothing is written for a file that would fail at its textures.
     """

@@ -179,28 +179,11 @@ def vrm_expressions(doc: GltfDocument, mesh_of_gltf_mesh: dict[int, list[int]], 
 
 def viseme_mapping(source_names: Sequence[str], tokens: Sequence[str], expressions: Mapping[str, list[tuple[str, float]]]) -> VisemeMapping | None:
     """The 15-viseme mapping of one mesh, from its target names or its VRM expressions."""
-    from vrz_cli.speech.visemes import viseme_mapping_for
+    from vrz_cli.speech.character_visemes import character_viseme_mapping
 
-    expression_names = list(expressions)
-    candidates = expression_names + [name for name in source_names if name not in expressions]
-    vocabulary, mapping, _missing = viseme_mapping_for(candidates)
-    if vocabulary == "none":
+    found = character_viseme_mapping(tokens, source_names=source_names, expressions=expressions)
+    entries = [(viseme, token, weight) for viseme, pairs in found.mapping.items() for token, weight in pairs]
+    if found.convention == "none" or not entries:
         return None
-    token_of = dict(zip(source_names, tokens))
-    names, targets, weights = [], [], []
-    for viseme, entries in mapping.items():
-        combined: dict[str, float] = {}
-        for name, weight in entries:
-            if name in expressions:
-                for token, bind_weight in expressions[name]:
-                    combined[token] = max(combined.get(token, 0.0), float(weight) * bind_weight)
-            elif name in token_of:
-                combined[token_of[name]] = max(combined.get(token_of[name], 0.0), float(weight))
-        for token in sorted(combined):
-            if combined[token] > 0.0:
-                names.append(viseme)
-                targets.append(token)
-                weights.append(combined[token])
-    if not names:
-        return None
-    return VisemeMapping("oculus15", vocabulary, tuple(names), tuple(targets), tuple(weights))
+    names, targets, weights = zip(*entries)
+    return VisemeMapping("oculus15", found.convention, tuple(names), tuple(targets), tuple(weights))

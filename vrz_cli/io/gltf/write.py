@@ -551,6 +551,16 @@ class GltfBuilder:
             texture["name"] = name
         return self._append("textures", texture)
 
+    def image_mime_type(self, image: int) -> str | None:
+        """The ``mimeType`` of image ``image``."""
+        return self._arrays["images"][image].get("mimeType")
+
+    def set_texture_source_extension(self, texture: int, extension: str) -> None:
+        """Move texture ``texture``'s ``source`` into ``extensions[extension]`` (e.g. ``EXT_texture_webp``), required."""
+        item = self._arrays["textures"][texture]
+        item.setdefault("extensions", {})[extension] = {"source": item.pop("source")}
+        self.use_extension(extension, required=True)
+
     def add_scene(self, nodes: Sequence[int], name: str | None = None) -> int:
         """A scene with root ``nodes``; the first scene added becomes the default scene."""
         scene: dict[str, Any] = {"nodes": [int(node) for node in nodes]}
@@ -625,8 +635,18 @@ class GltfBuilder:
         """The buffer's bytes as they go into the GLB BIN chunk (before padding)."""
         return bytes(self._binary)
 
-    def to_glb(self) -> bytes:
-        """The GLB file; identical builder input gives byte-identical output."""
+    def to_glb(self, *, compress: str = "none") -> bytes:
+        """The GLB file; identical builder input gives byte-identical output.
+
+        ``compress="meshopt"`` writes the buffer views with
+        ``EXT_meshopt_compression`` (:func:`vrz_cli.io.gltf.meshopt.compress_document`).
+        """
+        if compress == "meshopt":
+            from vrz_cli.io.gltf.meshopt import compress_document
+
+            return encode_glb(*compress_document(self.to_json(), bytes(self._binary)))
+        if compress != "none":
+            raise UsageError(f"compress must be 'none' or 'meshopt', got {compress!r}", parameters=("compress",))
         return encode_glb(self.to_json(), bytes(self._binary))
 
     def write_glb(self, path: str | os.PathLike) -> Path:
