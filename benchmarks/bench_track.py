@@ -12,7 +12,8 @@ streams and measures, on all clips together:
 * the fraction of time without valid pelvis data: per sensor and for the joint;
 * the lag after drop-outs by the cross-correlation peak (ms), ρ vs damped;
 * throughput: batch frames per second for 8 sensors, and the live tracker's
-  time per frame, in the same run, wall and CPU time (best of ``--repeat``).
+  time per frame, in the same run, wall and CPU time (best of ``--repeat``), on
+  the first clip's stream repeated to 200,000 frames.
 
     python benchmarks/bench_track.py            # all clips
     python benchmarks/bench_track.py --quick    # two clips
@@ -128,16 +129,18 @@ def main() -> None:
         times = np.arange(len(worlds)) / 60.0
         return metrics.lag_ms(worlds, truths, times, windows)
 
-    # Throughput on one long stream: the noisy clips end to end, 8 sensors.
-    rig, calibration, _ = streams[0]
-    samples = np.concatenate([stream.samples for *_, stream in streams if stream.samples.shape[1] == 8])
-    valid = np.concatenate([stream.valid for *_, stream in streams if stream.valid.shape[1] == 8])
-    reps = max(1, 200_000 // len(samples))
-    samples = np.tile(samples, (reps, 1, 1))
-    valid = np.tile(valid, (reps, 1))
+    # Throughput on one long stream: the first clip's noisy stream (CMU 01_01, its own calibration) repeated,
+    # 8 sensors. (Clips of other skeletons would not fit this calibration.)
+    rig, calibration, first = streams[0]
+    reps = max(1, 200_000 // len(first.times) + 1)
+    samples = np.tile(first.samples, (reps, 1, 1))
+    valid = np.tile(first.valid, (reps, 1))
     times = (np.arange(len(samples)) + 1) / 60.0
     throughput = {}
-    for mode in ("rho", "damped+reacquire"):
+    live = {}
+    live_frames = min(len(times), 20_000)
+    rows = [[tuple(samples[f, s].tolist()) if valid[f, s] else None for s in range(8)] for f in range(live_frames)]
+    for mode in ("rho", "damped", "rho+reacquire", "damped+reacquire"):
         best_wall = best_cpu = math.inf
         for _ in range(args.repeat):
             wall, cpu = time.perf_counter(), time.process_time()
@@ -146,10 +149,6 @@ def main() -> None:
             best_cpu = min(best_cpu, time.process_time() - cpu)
         throughput[mode] = {"frames": len(times), "frames_per_second_wall": len(times) / best_wall,
                             "frames_per_second_cpu": len(times) / best_cpu}
-    live_frames = min(len(times), 20_000)
-    rows = [[tuple(samples[f, s].tolist()) if valid[f, s] else None for s in range(8)] for f in range(live_frames)]
-    live = {}
-    for mode in ("rho", "damped+reacquire"):
         best_wall = best_cpu = math.inf
         for _ in range(args.repeat):
             tracker = engine.LiveTracker(rig, calibration, modes[mode])

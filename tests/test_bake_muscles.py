@@ -380,3 +380,50 @@ def test_errors_name_the_given_asset_not_its_staged_copy(tmp_path, shared_data):
     assert result.exit_code == 1
     line = single_error_line(result, "bake-muscles")
     assert "no clips" in line and f"({asset / 'still.usda'})" in line
+
+
+def test_site_on_a_missing_joint_names_muscle_and_joint(baked, tmp_path):
+    broken = tmp_path / "nojoint"
+    shutil.copytree(baked, broken)
+    (broken / "baked.usda").rename(broken / "nojoint.usda")
+    layer = Sdf.Layer.FindOrOpen(str(next(broken.glob("musculature.*"))))
+    site = next(path for path in _paths(layer) if path.name.startswith("r_soleus_origin"))
+    layer.GetAttributeAtPath(site.AppendProperty("hanim:joint")).default = "r_wing"
+    layer.Save()
+    before = next(broken.glob("musculature.*")).read_bytes()
+    result = run("bake-muscles", broken, "-o", broken)
+    assert result.exit_code == 1
+    line = single_error_line(result, "bake-muscles")
+    assert "'r_soleus'" in line and "'r_wing'" in line
+    assert next(broken.glob("musculature.*")).read_bytes() == before
+
+
+def test_report_of_chosen_muscles(walk, tmp_path):
+    out = tmp_path / "chosen"
+    result = run("bake-muscles", walk, "--muscles", SAMPLE_MUSCLES, "--mesh", "none", "--report-muscles",
+                 "r_soleus, l_soleus", "-o", out)
+    assert result.exit_code == 0, result.stderr
+    assert (out / "muscle-report.png").read_bytes().startswith(b"\x89PNG")
+    assert run("validate", out).exit_code == 0  # the report files belong to the asset
+    again = run("bake-muscles", walk, "--muscles", SAMPLE_MUSCLES, "--mesh", "none", "-o", out, "--force")
+    assert again.exit_code == 0, again.stderr  # an asset with a report is still one vrz may replace
+
+
+def test_in_place_rebake_without_report_drops_the_old_report(walk, tmp_path):
+    out = tmp_path / "reported"
+    assert run("bake-muscles", walk, "--muscles", SAMPLE_MUSCLES, "--mesh", "none", "--report", "-o", out).exit_code == 0
+    assert (out / "muscle-report.csv").is_file()
+    result = run("bake-muscles", out, "--mesh", "none", "-o", out)
+    assert result.exit_code == 0, result.stderr
+    assert not (out / "muscle-report.csv").exists() and not (out / "muscle-report.png").exists()
+
+
+def test_a_bake_too_large_is_refused_before_anything_is_written(walk, tmp_path, monkeypatch):
+    import vrz_cli.bake_muscles as step
+
+    monkeypatch.setattr(step, "MAX_MUSCLE_FRAMES", 1000)
+    out = tmp_path / "big"
+    result = run("bake-muscles", walk, "--muscles", SAMPLE_MUSCLES, "-o", out)
+    assert result.exit_code == 1
+    assert "muscle-frames, more than 1000" in single_error_line(result, "bake-muscles")
+    assert not out.exists()

@@ -32,9 +32,10 @@ def test_build_graph_writes_clips_skeleton_and_graph_prim(walk_graph, walk_asset
         source = Asset.open(walk_assets[WALKS.index(name)])
         imported = read_animation(source.stage.GetPrimAtPath(f"{source.default_prim.GetPath()}/Motion/clip_{name}"))
         stored = read_animation(stage.GetPrimAtPath(target))
-        # The calibration T-pose (frame 0) is left out; the rest is the imported motion.
-        assert stored["translations"].shape[0] == imported["translations"].shape[0] - 1
-        assert np.array_equal(stored["translations"], imported["translations"][1:])
+        # The calibration T-pose is left out (frame 0; 16_23 holds the right arm out through frame 3); the rest is the imported motion.
+        skip = 4 if name == "16_23" else 1
+        assert stored["translations"].shape[0] == imported["translations"].shape[0] - skip
+        assert np.array_equal(stored["translations"], imported["translations"][skip:])
         assert stage.GetPrimAtPath(target).GetAttribute("vrz:label").Get() == "walk"
     skeleton = UsdSkel.Skeleton(stage.GetPrimAtPath("/Walks/Skeleton"))
     assert UsdSkel.BindingAPI(skeleton.GetPrim()).GetAnimationSourceRel().GetTargets()[0] == targets[0]

@@ -1,5 +1,6 @@
-"""CMU's T-pose frame through the steps: import-bvh reports (and on request drops) it; retarget, build-graph
-and the demo leave it out unless asked to keep it. The detection itself: tests/core/test_calibration.py."""
+"""CMU's T-pose frames through the steps: import-bvh reports (and on request drops) them; retarget, build-graph
+and the demo leave them out unless asked to keep them. A file may hold the pose for a segment (16_23: frames 0–3,
+the right arm out) or frame 0 alone (16_27). The detection itself: tests/core/test_calibration.py."""
 
 from __future__ import annotations
 
@@ -22,6 +23,7 @@ from vrz_cli.usd.skel import animation_in_skeleton_order, find_clip, find_skelet
 from vrz_cli.usd.stage import Asset
 
 WALK = BVH_DIR / "cmu16" / "16_27.bvh"
+HELD = BVH_DIR / "cmu16" / "16_23.bvh"  # the right arm held out (T-pose) through frame 3
 
 
 def _clip(asset_path, clip=None):
@@ -142,3 +144,73 @@ def test_the_demo_shows_no_t_pose_and_cesium_man_walking(tmp_path):
     stage = Asset.open(tmp_path / "demo" / "CesiumMan").stage
     skel = next(prim for prim in stage.Traverse() if prim.IsA(UsdSkel.Skeleton))
     assert [path.name for path in UsdSkel.BindingAPI(skel).GetAnimationSourceRel().GetTargets()] == ["walk"]
+
+
+@pytest.fixture(scope="module")
+def held(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("held")
+    kept = import_bvh(HELD, folder / "kept", ImportBvhOptions(skin=None))
+    dropped = import_bvh(HELD, folder / "dropped", ImportBvhOptions(skin=None, drop_calibration_frame=True))
+    hanim_skeleton(folder / "loa1", HanimSkeletonOptions(loa=1, skin=None))
+    return folder, kept, dropped
+
+
+def test_a_held_segment_is_reported_and_dropped_whole(held):
+    folder, kept, dropped = held
+    assert kept.calibration_frames == dropped.calibration_frames == 4
+    assert kept.frames == 300 and dropped.frames == 296
+    assert "calibration frames 0–3 kept" in kept.summary_lines()[0]
+    assert "calibration frames 0–3 dropped" in dropped.summary_lines()[0]
+    kept_t, kept_r, skeleton = _clip(kept.asset_path)
+    dropped_t, dropped_r, _ = _clip(dropped.asset_path)
+    assert np.array_equal(dropped_r, kept_r[4:]) and np.array_equal(dropped_t, kept_t[4:])
+    assert calibration_frames(kept_r, skeleton.rest_rotations) == 4 and calibration_frames(dropped_r, skeleton.rest_rotations) == 0
+
+
+def test_no_calibration_means_zero_frames(tmp_path):
+    for name in ("131_01.bvh", "sinusoidal.bvh"):
+        result = import_bvh(BVH_DIR / name, tmp_path / name, ImportBvhOptions(skin=None, drop_calibration_frame=True))
+        assert result.calibration_frame == "" and result.calibration_frames == 0
+        assert "; calibration" not in result.summary_lines()[0]
+
+
+def test_cli_and_manifest_name_the_segment(tmp_path):
+    result = run("import-bvh", HELD, WALK, "-o", tmp_path / "out", "--skin", "none", "--drop-calibration-frame")
+    assert result.exit_code == 0, result.stderr
+    assert "(296 frames, 2.47 s, cmu-mb; calibration frames 0–3 dropped)" in result.stdout
+    assert "(243 frames, 2.02 s, cmu-mb; calibration frame 0 dropped)" in result.stdout
+    assert "frames 0–3 are a calibration pose" in result.stderr and "leaves by 88.3° at frame 4" in result.stderr
+    records = {record["input"].rsplit("/", 1)[-1]: record
+               for record in map(json.loads, (tmp_path / "out" / "manifest.jsonl").read_text().splitlines())}
+    assert records["16_23.bvh"]["calibration_frame"] == records["16_27.bvh"]["calibration_frame"] == "dropped"
+    # The length is recorded when the segment runs past frame 0 (manifests of frame-0-only files read as before).
+    assert records["16_23.bvh"]["calibration_frames"] == 4 and "calibration_frames" not in records["16_27.bvh"]
+
+
+def test_retarget_leaves_the_whole_segment_out(held, tmp_path):
+    folder, kept, _ = held
+    skipped = retarget(folder / "kept" / "16_23", folder / "loa1", tmp_path / "skipped")
+    kept_too = retarget(folder / "kept" / "16_23", folder / "loa1", tmp_path / "kept", RetargetOptions(keep_calibration_frame=True))
+    retarget(folder / "dropped" / "16_23", folder / "loa1", tmp_path / "clean")
+    assert skipped.report["clips"][0]["calibration_frames_skipped"] == 4
+    assert "; calibration frames 0–3 left out)" in skipped.summary_lines()[0]
+    assert "calibration" not in kept_too.summary_lines()[0]
+    skipped_t, skipped_r, skeleton = _clip(tmp_path / "skipped")
+    clean_t, clean_r, _ = _clip(tmp_path / "clean")
+    assert np.allclose(skipped_t, clean_t, atol=1e-6) and np.allclose(skipped_r, clean_r, atol=1e-6)
+    kept_t, kept_r, _ = _clip(tmp_path / "kept")
+    # The right wrist: with the segment kept, the arm drops from the T-pose in one step; without it, the clip starts walking.
+    wrist = skeleton.joint_names.index(next(name for name in skeleton.joint_names if "r_radiocarpal" in name or name == "r_wrist"))
+
+    def fastest_start(translations, rotations, frames):
+        _, positions = forward_kinematics(skeleton.parents, rotations[:frames], translations[:frames])
+        return float(np.linalg.norm(np.diff(positions[:, wrist], axis=0), axis=-1).max() * 60.0)
+
+    assert fastest_start(kept_t, kept_r, 6) > 15.0 > 5.0 > fastest_start(skipped_t, skipped_r, 6)
+
+
+def test_build_graph_leaves_the_segment_out(held, tmp_path):
+    folder, _, _ = held
+    built = build_graph([folder / "kept" / "16_23"], tmp_path / "library", BuildGraphOptions(cycle=True, threshold=3.0))
+    assert built.dropped_frames == (4,)
+    assert "calibration frames 0–3 left out" in "\n".join(built.summary_lines())

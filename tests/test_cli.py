@@ -216,6 +216,10 @@ _COMMAND_OPTIONS = {
     "build-graph": [("vrz_cli.build_graph", "BuildGraphOptions")],
     "synth": [("vrz_cli.synth", "SynthOptions")],
     "graph-eval": [("vrz_cli.graph_eval", "GraphEvalOptions")],
+    "track stream": [("vrz_cli.track", "TrackOptions")],
+    "track simulate": [("vrz_cli.track", "SimulateOptions")],
+    "track live": [("vrz_cli.track_live", "LiveOptions")],
+    "bake-muscles": [("vrz_cli.bake_muscles", "BakeMusclesOptions")],
 }
 # Flags whose value is not the field's as is: (field, CLI value -> library value).
 _FLAG_FIELDS = {

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import BVH_DIR
+from conftest import BVH_DIR, SHARED_DATA
 from support import hostile
 from vrz_cli.build_graph import BuildGraphOptions, build_graph
 from support.cli_tools import run
@@ -27,6 +27,21 @@ from vrz_cli.import_bvh import ImportBvhOptions, import_bvh
 REPO = Path(__file__).resolve().parent.parent
 SAMPLES = REPO / "samples"
 MUSCLES = SAMPLES / "muscles" / "hanim_loa2.toml"
+SENSORS = SAMPLES / "tracking" / "sensors.toml"
+OSIM = SHARED_DATA / "opensim" / "arm26.osim"
+
+
+def _track_stream(world, unreadable: bool = False) -> Path:
+    """A sensor stream simulated on the world's BVH (made once), or an unreadable one."""
+    from vrz_cli.track import simulate_stream
+
+    if unreadable:
+        path = world.root / "secret.csv"
+        return path if path.exists() else hostile.unreadable_file(path, "time,sensor,qw,qx,qy,qz\n")
+    path = world.root / "track.csv"
+    if not path.exists():
+        simulate_stream(world.bvh, path, SENSORS)
+    return path
 DENIED = Path("/sys/vrz-exit-code-test")  # sysfs refuses new files to everyone: EACCES
 
 
@@ -62,6 +77,9 @@ class World:
         self.graph = build_graph(clips, root / "walkgraph", BuildGraphOptions(strategy="S0", cycle=True)).asset_path.parent
         self.taken = root / "taken"  # an existing output of each kind, per case below
         self.taken.mkdir()
+        self.broken_osim = root / "broken.osim"
+        self.broken_osim.write_text(OSIM.read_text(encoding="utf-8")[:5000], encoding="utf-8")  # cut inside an element
+        self.unreadable_osim = hostile.unreadable_file(root / "secret.osim", "<OpenSimDocument/>")
         self.text_file = root / "secret.txt"
         hostile.unreadable_file(self.text_file, "hello")
 
@@ -148,6 +166,37 @@ CASES = [
     ("denied", "bake-muscles", lambda w: ["bake-muscles", w.asset, "--muscles", MUSCLES, "-o", DENIED], 2),
     ("bad data", "bake-muscles", lambda w: ["bake-muscles", w.corrupt, "--muscles", MUSCLES, "-o", w.root / "m3"], 1),
     ("bad option", "bake-muscles", lambda w: ["bake-muscles", w.asset, "--muscles", MUSCLES, "--mesh", "cube", "-o", w.root / "m4"], 2),
+    ("exists", "track stream", lambda w: ["track", "stream", _track_stream(w), "--to", w.asset, "--map", SENSORS, "-o", w.existing("track")], 2),
+    ("missing", "track stream", lambda w: ["track", "stream", w.root / "nope.csv", "--to", w.asset, "--map", SENSORS, "-o", w.root / "k1"], 2),
+    ("unreadable", "track stream", lambda w: ["track", "stream", _track_stream(w, unreadable=True), "--to", w.asset, "--map", SENSORS, "-o", w.root / "k2"], 2),
+    ("denied", "track stream", lambda w: ["track", "stream", _track_stream(w), "--to", w.asset, "--map", SENSORS, "-o", DENIED], 2),
+    ("bad data", "track stream", lambda w: ["track", "stream", _track_stream(w), "--to", w.corrupt, "--map", SENSORS, "-o", w.root / "k3"], 1),
+    ("bad option", "track stream", lambda w: ["track", "stream", _track_stream(w), "--to", w.asset, "--map", SENSORS, "-o", w.root / "k4", "--rho", "0"], 2),
+    ("exists", "track simulate", lambda w: ["track", "simulate", w.bvh, "--map", SENSORS, "-o", _track_stream(w)], 2),
+    ("missing", "track simulate", lambda w: ["track", "simulate", w.root / "nope.bvh", "--map", SENSORS, "-o", w.root / "k5.csv"], 2),
+    ("unreadable", "track simulate", lambda w: ["track", "simulate", w.unreadable_bvh, "--map", SENSORS, "-o", w.root / "k6.csv"], 2),
+    ("denied", "track simulate", lambda w: ["track", "simulate", w.bvh, "--map", SENSORS, "-o", DENIED.with_suffix(".csv")], 2),
+    ("bad data", "track simulate", lambda w: ["track", "simulate", w.broken_bvh, "--map", SENSORS, "-o", w.root / "k7.csv"], 1),
+    ("bad option", "track simulate", lambda w: ["track", "simulate", w.bvh, "--map", SENSORS, "-o", w.root / "k8.csv", "--rate", "0"], 2),
+    ("exists", "track live", lambda w: ["track", "live", "--to", w.asset, "--map", SENSORS, "--vmc", "39581", "-o", _track_stream(w)], 2),
+    ("missing", "track live", lambda w: ["track", "live", "--to", w.root / "nope", "--map", SENSORS, "--vmc", "39581", "-o", w.root / "k9.jsonl"], 2),
+    ("denied", "track live", lambda w: ["track", "live", "--to", w.asset, "--map", SENSORS, "--vmc", "39581", "-o", DENIED], 2),
+    ("bad data", "track live", lambda w: ["track", "live", "--to", w.corrupt, "--map", SENSORS, "--vmc", "39581", "-o", w.root / "k10.jsonl"], 1),
+    ("bad option", "track live", lambda w: ["track", "live", "--to", w.asset, "--map", SENSORS, "--vmc", "0", "-o", w.root / "k11.jsonl"], 2),
+    ("exists", "map", lambda w: ["map", w.bvh, "-o", w.bvh], 2),
+    ("missing", "map", lambda w: ["map", w.root / "nope.bvh", "-o", w.root / "p1.toml"], 2),
+    ("unreadable", "map", lambda w: ["map", w.unreadable_bvh, "-o", w.root / "p2.toml"], 2),
+    ("denied", "map", lambda w: ["map", w.bvh, "-o", DENIED.with_suffix(".toml")], 2),
+    ("bad data", "map", lambda w: ["map", w.broken_bvh, "-o", w.root / "p3.toml"], 1),
+    ("bad option", "map", lambda w: ["map", w.bvh, "-o", w.root / "p4.toml", "--loa", "3"], 2),
+    ("exists", "import-osim", lambda w: ["import-osim", OSIM, "-o", w.existing("import-osim")], 2),
+    ("missing", "import-osim", lambda w: ["import-osim", w.root / "nope.osim", "-o", w.root / "q1"], 2),
+    ("unreadable", "import-osim", lambda w: ["import-osim", w.unreadable_osim, "-o", w.root / "q2"], 2),
+    ("denied", "import-osim", lambda w: ["import-osim", OSIM, "-o", DENIED], 2),
+    ("bad data", "import-osim", lambda w: ["import-osim", w.broken_osim, "-o", w.root / "q3"], 1),
+    ("missing", "serve", lambda w: ["serve", w.root / "nope", "--port", "0", "--cache", w.root / "s-cache"], 2),
+    ("bad data", "serve", lambda w: ["serve", w.corrupt, "--port", "0", "--cache", w.root / "s-cache"], 1),
+    ("bad option", "serve", lambda w: ["serve", w.asset, "--port", "70000"], 2),
     ("exists", "demo", lambda w: ["demo", "-o", w.taken], 2),
     ("denied", "demo", lambda w: ["demo", "-o", DENIED], 2),
 ]

@@ -11,7 +11,7 @@ from conftest import BVH_DIR, SHARED_DATA
 from vrz_cli import hanim
 from vrz_cli.cli import cli
 from vrz_cli.import_bvh import ImportBvhOptions, import_bvh
-from vrz_cli.import_character import ImportCharacterOptions, import_character
+from vrz_cli.import_character import import_character
 from vrz_cli.hanim_skeleton import HanimSkeletonOptions, hanim_skeleton
 from vrz_cli.retarget import RetargetOptions, retarget
 from vrz_cli.usd.stage import Asset

@@ -140,9 +140,9 @@ def test_bad_options_are_usage_errors(walk, tmp_path):
     result = run("track", folder / "walk.csv", "--to", asset, "--map", MAP, "-o", tmp_path / "out", "--rho", "0")
     assert result.exit_code == 2
     result = run("track", "simulate", WALK, "--map", MAP, "-o", tmp_path / "s.txt")
-    assert result.exit_code == 2 and "must be .csv" in single_error_line(result, "track")
+    assert result.exit_code == 2 and "must be .csv" in single_error_line(result, "track simulate")
     result = run("track", "simulate", WALK, "--map", MAP, "-o", folder / "walk.csv")
-    assert result.exit_code == 2 and "--force" in single_error_line(result, "track")
+    assert result.exit_code == 2 and "--force" in single_error_line(result, "track simulate")
 
 
 def test_the_tracked_world_rotations_match_the_formula(walk, tmp_path):

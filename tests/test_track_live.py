@@ -192,7 +192,7 @@ def test_live_usage_errors(walk, tmp_path):
     folder, asset, *_ = walk
     result = run("track", "live", "--to", asset, "--map", MAP, "-o", tmp_path / "p.jsonl", "--vmc", "39570",
                  "--dtrack", "39571")
-    assert result.exit_code == 2 and "exactly one of --vmc" in single_error_line(result, "track")
+    assert result.exit_code == 2 and "exactly one of --vmc" in single_error_line(result, "track live")
     result = run("track", "live", "--to", asset, "--map", MAP, "-o", tmp_path / "p.jsonl", "--vmc", "39570",
                  "--send", "nowhere")
-    assert result.exit_code == 2 and "HOST:PORT" in single_error_line(result, "track")
+    assert result.exit_code == 2 and "HOST:PORT" in single_error_line(result, "track live")

@@ -17,6 +17,7 @@ from pxr import Usd, UsdSkel, Vt
 
 from conftest import BVH_DIR, SHARED_DATA
 from support.cli_tools import run
+from support.graph_assets import cut_bvh
 from vrz_cli.core import quat
 from vrz_cli.core.clip_checks import SPEED_LIMIT_LEGS_PER_S
 from vrz_cli.hanim_skeleton import HanimSkeletonOptions, hanim_skeleton
@@ -33,7 +34,9 @@ def assets(tmp_path_factory):
     folder = tmp_path_factory.mktemp("motion")
     import_bvh(BVH_DIR / "cmu16" / "16_27.bvh", folder / "kept", ImportBvhOptions(skin="smooth"))
     import_bvh(BVH_DIR / "cmu16" / "16_27.bvh", folder / "dropped", ImportBvhOptions(skin="smooth", drop_calibration_frame=True))
-    import_bvh(BVH_DIR / "cmu16" / "16_23.bvh", folder / "glitch", ImportBvhOptions(skin=None, drop_calibration_frame=True))
+    # Only frame 0 cut by hand: the right arm still drops out of its held T-pose (frames 3 → 4 of the file) in one step.
+    held = cut_bvh(BVH_DIR / "cmu16" / "16_23.bvh", folder / "16_23.bvh", 1, 299)
+    import_bvh(held, folder / "glitch", ImportBvhOptions(skin=None))
     hanim_skeleton(folder / "loa1", HanimSkeletonOptions(loa=1))
     retarget(folder / "kept" / "16_27", folder / "loa1", folder / "walk_on_loa1")
     return folder
@@ -96,7 +99,8 @@ def test_without_the_t_pose_the_walk_is_plausible(assets):
 
 
 def test_a_one_frame_glitch_in_the_capture_is_found(assets):
-    """CMU 16_23's right hand jumps ~0.3 m and back at frames 3–4 (the capture itself)."""
+    """CMU 16_23's right arm drops ~0.3 m out of its held T-pose in one frame (frames 3–4 of the file; import-bvh
+    drops frames 0–3 as the calibration segment, so the clip here is cut after frame 0 only)."""
     warnings = _warnings(validate([assets / "glitch" / "16_23"], motion=True))
     assert [finding.check for finding in warnings] == ["motion-speed"]
     assert "at frame 2" in warnings[0].message or "at frame 3" in warnings[0].message

@@ -63,6 +63,8 @@ MESH_CHOICES = ("auto", "fusiform", "fan", "ellipsoid", "none")
 REPORT_PNG = "muscle-report.png"
 REPORT_CSV = "muscle-report.csv"
 DEFAULT_REPORT_MUSCLES = 6
+MAX_MUSCLE_FRAMES = 20_000_000
+"""Largest bake (muscles × frames): memory is about 160 bytes per muscle-frame at the peak, plus the samples written."""
 
 
 @dataclass(frozen=True)
@@ -373,6 +375,10 @@ def _bake_into(asset, options: BakeMusclesOptions, muscle_file, given, started: 
         rest_given = [line.rest_length for line in musculature.action_lines]
         authored = [_authored_parameters(prim, meters) for prim in find_action_lines(stage)]
     names = musculature.muscle_names
+    size = len(names) * len(pose.times)
+    if size > MAX_MUSCLE_FRAMES:
+        raise BadDataError(f"{len(names)} muscles × {len(pose.times)} frames is {size} muscle-frames, more than "
+                           f"{MAX_MUSCLE_FRAMES}; bake a shorter clip or fewer muscles", where=asset.root_path)
     rest_origins, rest_insertions = (values[0] for values in endpoints(
         musculature, pose.rest_world,
         coordinates_from_transforms(musculature, pose.rest_world) if musculature.needs_coordinates else None))
@@ -452,6 +458,12 @@ def _bake_into(asset, options: BakeMusclesOptions, muscle_file, given, started: 
 
         png, csv = report
         report_files = (write_bytes(asset.folder / REPORT_PNG, png), write_bytes(asset.folder / REPORT_CSV, csv))
+    else:
+        # A report of an earlier bake no longer describes this one.
+        for name in (REPORT_PNG, REPORT_CSV):
+            stale = asset.folder / name
+            if stale.is_file() and not stale.is_symlink():
+                stale.unlink()
     timings["total"] = time.perf_counter() - started
     return BakeMusclesResult(
         asset_path=asset.root_path, clip=clip_prim.GetName(), frames=int(lengths.shape[0]), muscles=names,

@@ -10,8 +10,8 @@
   unreadable input is a usage error like in any other step.
 * A JSON-lines manifest records input, outputs, status, frames, seconds,
   detected convention and error per file (and ``calibration_frame``, kept or
-  dropped, with ``calibration_frames``, its length, for a file that starts with a
-  calibration segment). Records are appended as files
+  dropped, for a file that starts with a calibration segment, and
+  ``calibration_frames``, its length, when it runs past frame 0). Records are appended as files
   finish, so an interrupted run leaves a usable manifest; the final manifest is
   sorted by input and written atomically.
 * Resumable: a file whose outputs exist is skipped unless ``force``. Assets
@@ -193,7 +193,8 @@ def convert_one(path: str, folder: str, import_options: ImportBvhOptions, glb: b
                       outputs=[str(result.asset_path)])
         if result.calibration_frame:
             record["calibration_frame"] = result.calibration_frame
-            record["calibration_frames"] = result.calibration_frames
+            if result.calibration_frames > 1:
+                record["calibration_frames"] = result.calibration_frames
         if glb:
             from vrz_cli.export_gltf import ExportGltfOptions, export_gltf
 

@@ -101,6 +101,7 @@ LAZY_COMMANDS: dict[str, str] = {
     "bake-muscles": "vrz_cli.commands.bake_muscles:bake_muscles_command",
     "map": "vrz_cli.commands.map:map_command",
     "track": "vrz_cli.commands.track:track_command",
+    "serve": "vrz_cli.commands.serve:serve_command",
 }
 
 
@@ -737,6 +738,9 @@ def _command_name(argv: list[str]) -> str:
         return "vrz"
     if names[0] == "hanim" and len(names) > 1:
         return f"vrz hanim {names[1]}"
+    # `vrz track STREAM …` runs `track stream`; named subcommands are part of the command's name.
+    if names[0] == "track" and len(names) > 1 and names[1] in ("stream", "simulate", "live"):
+        return f"vrz track {names[1]}"
     return f"vrz {names[0]}"
 
 

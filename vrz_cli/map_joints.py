@@ -121,7 +121,7 @@ def mapping_text(recognition: Recognition, source: str, *, base: str | None = No
     """The mapping file for ``recognition``: header, optional ``base``, one commented line per joint."""
     names = recognition.joint_names
     base_names = hanim.map_joint_names(names, base) if base else ("",) * len(names)
-    lines = [f"# vrz joint mapping, recognised by structure from {source}",
+    lines = [f"# vrz joint mapping, recognised by structure from {source} (H-Anim names up to LOA {loa})",
              f"# directions from the {recognition.pose}; front from {recognition.facing}",
              "# Each line: source joint = H-Anim joint  # confidence (0-1) and reason. \"\" = no H-Anim joint.",
              "# Review, edit, and pass to import-bvh / import-character --map."]
@@ -130,12 +130,19 @@ def mapping_text(recognition: Recognition, source: str, *, base: str | None = No
         lines.append(f"base = {_toml_string(base)}")
     lines += [f"name = {_toml_string(Path(source).stem + '-structure')}", "", "[joints]"]
     width = min(40, max((len(_toml_string(name)) for name in names), default=0))
+    claimed = {target: name for name, target in zip(names, base_names) if target}
     for index, name in enumerate(names):
         target = recognition.hanim_joints[index]
         key = _toml_string(name).ljust(width)
         if base and base_names[index]:
             agree = "agrees" if base_names[index] == target else f"structure says {target or 'none'!r}"
             lines.append(f"# {name} = {base_names[index]!r} from preset {base} ({agree})")
+            continue
+        if target in claimed:
+            # The preset gives this H-Anim joint to another source joint; an entry here would take it away.
+            empty = _toml_string("").ljust(26)
+            lines.append(f"{key} = {empty} # unmapped: the structure says {target!r}, which preset {base} "
+                         f"gives to {claimed[target]!r}")
             continue
         value = _toml_string(target)
         comment = (f"{recognition.confidence[index]:.2f} {recognition.reasons[index]}" if target

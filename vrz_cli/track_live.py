@@ -41,6 +41,7 @@ import numpy as np
 
 from vrz_cli.core import tracking as engine
 from vrz_cli.errors import BadDataError, UsageError
+from vrz_cli.track import TrackOptions
 
 logger = logging.getLogger(__name__)
 
@@ -64,17 +65,18 @@ class LiveOptions:
     duration: float | None = None
     calibration_time: float = 10.0
     record: str | None = None
-    recovery: str = "rho"
-    tau0: float = 35.0
-    tau_rate: float = 0.025
-    rho: float = 5.0
-    recovery_time: float = 0.05
-    reacquire_frames: int = 0
-    raw: bool = False
-    offset_side: str = "reference"
-    root_follows: bool = True
-    fill_legs: bool = True
-    pelvis_height: float = 0.97
+    # The tracker's options: the defaults are TrackOptions' (one place sets each).
+    recovery: str = TrackOptions.recovery
+    tau0: float = TrackOptions.tau0
+    tau_rate: float = TrackOptions.tau_rate
+    rho: float = TrackOptions.rho
+    recovery_time: float = TrackOptions.recovery_time
+    reacquire_frames: int = TrackOptions.reacquire_frames
+    raw: bool = TrackOptions.raw
+    offset_side: str = TrackOptions.offset_side
+    root_follows: bool = TrackOptions.root_follows
+    fill_legs: bool = TrackOptions.fill_legs
+    pelvis_height: float = TrackOptions.pelvis_height
     force: bool = False
 
 

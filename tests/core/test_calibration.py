@@ -178,9 +178,10 @@ def test_131_thumb_flips_do_not_count():
 def _segmented(held: int, frames: int = 90, joints: int = 6, seed: int = 5) -> np.ndarray:
     """A smooth walk with a calibration frame 0, and joint 0 held at rest through frame ``held - 1``.
 
-    Joint 0's own motion is far from rest (~69°), so it leaves the rest pose with one big step.
+    Joint 0's own motion is turned 69° further from rest, so it leaves the rest pose with one big step.
     """
     rotations = _walk(frames, joints, seed)
+    rotations[:, 0] = quat.multiply(quat.from_axis_angle(np.array([0.0, 0.0, 1.0]), np.radians(69.0)), rotations[:, 0])
     rotations[0] = quat.IDENTITY
     rotations[1:held, 0] = quat.IDENTITY
     return rotations

@@ -14,7 +14,6 @@ import pytest
 
 from conftest import BVH_DIR, SHARED_DATA
 from vrz_cli import hanim
-from vrz_cli.core.skeleton import forward_kinematics
 from vrz_cli.hanim.naming import resolve_naming
 from vrz_cli.hanim.recognise import NotHumanoidError, recognise, recognise_skeleton
 from vrz_cli.import_bvh import ImportBvhOptions, convert_bvh

@@ -58,10 +58,11 @@ bandai1/* (174 files), sinusoidal,         0       frame 0 not a calibration fra
 usdBVHAnim_test_bvh, bvhio_example                 held-joint leave in them is 0.09 ×
 =========================================  ======  ==============================================
 
-Without the bound the rule finds the same segments (no held joint leaves
-with a jump after frame 3 in any file); 0.1 s (12 frames at CMU's 120 fps)
-is three times the longest one seen, and keeps a clip that starts by
-standing still and then moves from being cut.
+Without the bound (and even without the frame-0 condition) the rule finds
+the same segments: no held joint leaves with a jump after frame 3 in any
+file. The bound, 0.1 s (12 frames at CMU's 120 fps), three times the longest
+segment seen, is a safety limit: a clip that starts by holding still and
+then moves is never cut by more than that.
 
 Rotations are joint-local quaternions x, y, z, w (w last), frame-major
 (F, J, 4), as in :mod:`vrz_cli.core.quat`. Pure numpy.
@@ -130,7 +131,7 @@ class CalibrationCheck:
     def describe(self) -> str:
         """One phrase for summaries and logs."""
         text = (f"{frames_phrase(self.frames)} {'is a calibration pose' if self.frames == 1 else 'are a calibration pose'} "
-                f"({100.0 * self.rest_fraction:.0f}% of the moving joints at rest in frame 0, "
+                f"({100.0 * self.rest_fraction:.0f}% of the moving joints at rest, "
                 f"{self.jump_deg:.1f}° from frame 1 against the clip's usual {self.usual_step_deg:.2f}°")
         if self.frames > 1:
             text += (f"; a joint holds its rest until it leaves by {self.leave_deg:.1f}° at frame {self.frames} "
@@ -179,8 +180,8 @@ def check_leading_frame(local_rotations: np.ndarray, rest_rotations: np.ndarray 
     ``local_rotations`` (F, J, 4) joint-local quaternions; ``rest_rotations``
     (J, 4) the skeleton's rest rotations (default identity, BVH's rest pose);
     ``frames_per_second`` bounds the segment to :data:`SEGMENT_SECONDS`
-    (default :data:`ASSUMED_RATE`). Non-finite rotations are never a
-    calibration frame.
+    (default, and for a rate that is not a positive number, :data:`ASSUMED_RATE`).
+    Non-finite rotations are never a calibration frame.
     """
     rotations = np.asarray(local_rotations, dtype=np.float64)
     if rotations.ndim != 3 or rotations.shape[0] < MIN_FRAMES or rotations.shape[-1] != 4 or not np.all(np.isfinite(rotations)):

@@ -47,7 +47,8 @@ __all__ = ["SPEED_LIMIT_LEGS_PER_S", "fastest_joint", "skinned_floor_heights", "
 SPEED_LIMIT_LEGS_PER_S = 25.0
 """The fastest a joint plausibly moves, leg lengths per second (~23 m/s on a 0.9 m leg: a sprinter's swinging
 foot or a thrower's hand, not more). The shared CMU, fairmotion and bundled clips peak at 5–12; CMU's
-calibration jump at 88–111; a one-frame glitch in CMU 16_23 at 52."""
+calibration jump at 88–111; CMU 16_23's right arm dropping out of its held T-pose (frames 3 → 4, the end of
+its calibration segment) at 52."""
 
 
 def twists_beyond_limits(track: Track, limits: Limits | None = None) -> tuple[dict, list[str]]:

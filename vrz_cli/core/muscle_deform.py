@@ -1,7 +1,9 @@
 """Muscle forces and volume-preserving muscle deformation, vectorised over frames × muscles.
 
 Every function takes arrays with frames on axis 0 and muscles on axis 1
-(``(F, M)``, ``(F, M, 3)``, ``(F, M, 4)``) and loops over neither.
+(``(F, M)``, ``(F, M, 3)``, ``(F, M, 4)``) and loops over neither (the
+orientations go through blocks of frames, each vectorised, to keep their
+temporaries in cache).
 
 Units and spaces
 ----------------

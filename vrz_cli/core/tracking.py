@@ -369,8 +369,12 @@ def _accept(state: _SensorState, sample, time: float, valid: bool, options: Trac
         return True
     accepted = _within(sample, state.reference, options.tau0 + (time - state.reference_time) * options.tau_rate)
     if options.reacquire_frames:
-        consistent = (state.previous_valid and
-                      _within(sample, state.previous, options.tau0 + (time - state.previous_time) * options.tau_rate))
+        if state.previous is state.reference:
+            # The previous sample was the accepted one: the same test, already made.
+            consistent = state.previous_valid and accepted
+        else:
+            consistent = (state.previous_valid and
+                          _within(sample, state.previous, options.tau0 + (time - state.previous_time) * options.tau_rate))
         state.run = state.run + 1 if consistent else 1
         if not accepted and state.run >= options.reacquire_frames:
             accepted = True
@@ -543,10 +547,11 @@ class LiveTracker:
         # None where a constant is the identity: its product is skipped (a third of the work per frame).
         self._left = [_constant(q) for q in calibration.left]
         self._right = [_constant(q) for q in calibration.right]
-        self._sensors = [
-            _SensorState(reference=tuple(float(c) for c in sample), reference_time=calibration.time,
-                         previous=tuple(float(c) for c in sample), previous_time=calibration.time)
-            for sample in calibration.samples]
+        self._sensors = []
+        for sample in calibration.samples:
+            first = tuple(float(c) for c in sample)
+            self._sensors.append(_SensorState(reference=first, reference_time=calibration.time,
+                                              previous=first, previous_time=calibration.time))
         self._joints = [_JointState(out=_initial_output(rig, n), members=(1 << len(rig.joint_sensors[n])) - 1,
                                     last_target=_initial_output(rig, n))
                         for n in range(len(rig.order))]
@@ -566,10 +571,29 @@ class LiveTracker:
         self._time = time
         options = self.options
         rig = self.rig
+        damped = options.recovery == "damped" and options.robust
+        jump_cos = math.cos(min(options.jump_limit * dt * 60.0, math.pi) * 0.5) if damped else 0.0
         accepted = [False] * rig.sensor_count
         estimates = [None] * rig.sensor_count
+        robust = options.robust
+        tau0, tau_rate, reacquire = options.tau0, options.tau_rate, options.reacquire_frames
         for sensor, sample in enumerate(samples):
-            ok = _accept(self._sensors[sensor], sample, time, sample is not None, options)
+            state = self._sensors[sensor]
+            if sample is not None and robust and (not reacquire or state.previous is state.reference):
+                # The common case of _accept, inline: the previous sample was the accepted one.
+                reference = state.reference
+                limit = tau0 + (time - state.reference_time) * tau_rate
+                ok = abs(sample[0] * reference[0] + sample[1] * reference[1] + sample[2] * reference[2]
+                         + sample[3] * reference[3]) > math.cos((limit if limit < math.pi else math.pi) * 0.5)
+                if reacquire:
+                    state.run = state.run + 1 if (state.previous_valid and ok) else 1
+                    if not ok and state.run >= reacquire:
+                        ok = True
+                state.previous, state.previous_time, state.previous_valid = sample, time, True
+                if ok:
+                    state.reference, state.reference_time = sample, time
+            else:
+                ok = _accept(state, sample, time, sample is not None, options)
             accepted[sensor] = ok
             if ok:
                 left, right = self._left[sensor], self._right[sensor]
@@ -608,7 +632,18 @@ class LiveTracker:
             else:
                 target = None
             state = self._joints[position]
-            value, was_held = _joint_step(state, members, target, dt, options)
+            if (members and members == state.members and not (state.pending or state.recovering)
+                    and (not damped or state.last_target is None
+                         or abs(target[0] * state.last_target[0] + target[1] * state.last_target[1]
+                                + target[2] * state.last_target[2] + target[3] * state.last_target[3]) > jump_cos)):
+                # The common case, inline (what _joint_step does for it): same sensors, settled, no jump.
+                if damped:
+                    state.before, state.before_dt, state.holding = state.out, dt, False
+                    state.last_target = target
+                state.out = value = target
+                was_held = False
+            else:
+                value, was_held = _joint_step(state, members, target, dt, options)
             self.held[position] = was_held
             self.outputs[position] = value
             if position == rig.follow:

@@ -147,16 +147,21 @@ def _damp(state: _JointState, output, targets, recovering, position: int, start:
     scalar step follows frame by frame). Returns the next frame to process."""
     omega = 1.0 / options.recovery_time
     elapsed = np.cumsum(dt[start:stop])
-    x0, v0 = np.array(state.offset), np.array(state.speed)
+    x0, v0 = np.array(state.offset)[:, None], np.array(state.speed)[:, None]
     kick = v0 + omega * x0
-    decay = np.exp(-omega * elapsed)[:, None]
-    x = (x0 + kick * elapsed[:, None]) * decay
-    v = (v0 - omega * kick * elapsed[:, None]) * decay
-    done = np.flatnonzero((np.sum(x * x, axis=1) < _SETTLED_ANGLE ** 2) & (np.sum(v * v, axis=1) < _SETTLED_SPEED ** 2))
+    decay = np.exp(-omega * elapsed)
+    x = (x0 + kick * elapsed) * decay                     # (3, n) component-major
+    v = (v0 - omega * kick * elapsed) * decay
+    done = np.flatnonzero((np.sum(x * x, axis=0) < _SETTLED_ANGLE ** 2) & (np.sum(v * v, axis=0) < _SETTLED_SPEED ** 2))
     count = int(done[0]) if done.size else stop - start
+    values = None
     if count:
-        values = quat.multiply(quat.exp(0.5 * x[:count]), targets[:, start:start + count].T)
-        output[:, start:start + count] = values.T
+        offset = x[:, :count]
+        angle = np.sqrt(np.sum(offset * offset, axis=0))
+        scale = np.where(angle > 1e-15, np.sin(0.5 * angle) / np.where(angle > 1e-15, angle, 1.0), 0.5)
+        turn = np.concatenate((offset * scale, np.cos(0.5 * angle)[None]), axis=0)
+        values = _cmul(turn, targets[:, start:start + count])
+        output[:, start:start + count] = values
         recovering[start:start + count, position] = True
     last = start + count
     if count < stop - start:
@@ -164,15 +169,15 @@ def _damp(state: _JointState, output, targets, recovering, position: int, start:
         output[:, last] = targets[:, last]
         state.recovering = False
         state.offset, state.speed = [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]
-        previous = tuple(values[-1].tolist()) if count else state.out
+        previous = tuple(values[:, -1].tolist()) if count else state.out
         state.out = tuple(targets[:, last].tolist())
         state.before, state.before_dt = previous, float(dt[last])
         state.last_target = state.out
         return last + 1
-    state.offset, state.speed = x[-1].tolist(), v[-1].tolist()
-    state.before = tuple(values[-2].tolist()) if count >= 2 else state.out
+    state.offset, state.speed = x[:, -1].tolist(), v[:, -1].tolist()
+    state.before = tuple(values[:, -2].tolist()) if count >= 2 else state.out
     state.before_dt = float(dt[last - 1])
-    state.out = tuple(values[-1].tolist())
+    state.out = tuple(values[:, -1].tolist())
     state.last_target = tuple(targets[:, last - 1].tolist())
     return last
 

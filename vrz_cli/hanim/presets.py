@@ -5,7 +5,9 @@ and 3dsMax flavours, Biovision, Mixamo, VRM 1.0 and VRM 0.x), keyed by name
 in detection tie-break order; :func:`preset_names` lists them for choice
 lists. :func:`map_joint_names` names a skeleton's joints with a preset, a
 mapping file (:func:`~vrz_cli.hanim.mapping_file.load_mapping_file`) or a plain dictionary, and
-:func:`detect_convention` picks the preset that fits a skeleton best.
+:func:`detect_convention` picks the preset that fits a skeleton best. When none
+fits, the importers name the joints by the skeleton's structure instead
+(:func:`vrz_cli.hanim.recognise.with_structure`): presets first, then the recogniser.
 """
 
 from __future__ import annotations

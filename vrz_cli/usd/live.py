@@ -1,0 +1,178 @@
+"""What ``vrz serve`` reads from an asset and writes back: its scene (skeleton, clips, blend shapes) and recorded clips.
+
+The live server (:mod:`vrz_cli.server`) keeps each asset open for as long as
+it runs. :func:`read_scene` turns the composed stage into plain numpy arrays
+the server streams: per clip, joint-local rotations (F, J, 4, x y z w) and
+translations (F, J, 3, metres) in skeleton order, and blend-shape weights
+(F, B) in the avatar's blend-shape order. :func:`reload_changed` reloads the
+asset's layers whose files changed on disk and reports, through the asset's
+:class:`~vrz_cli.usd.stage.View`, whether the composed stage changed.
+:func:`write_recorded_clip` writes a controller's recording as a new clip
+through the motion layer's :class:`~vrz_cli.usd.stage.Controller`
+(atomically, like every step).
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from vrz_cli.core import quat
+from vrz_cli.core.skeleton import Skeleton
+from vrz_cli.errors import BadDataError
+from vrz_cli.usd.motion import hanim_joint_names, write_motion_clip
+from vrz_cli.usd.skel import (animation_in_skeleton_order, blend_shape_weights, find_animations, find_skeleton_prim,
+                              read_animation, read_skeleton)
+from vrz_cli.usd.stage import Asset, quiet_usd
+
+
+@dataclass(frozen=True)
+class Clip:
+    """One clip as streamed: ``rotations`` (F, J, 4, x y z w), ``translations`` (F, J, 3, metres), ``weights`` (F, B)."""
+
+    name: str
+    frames_per_second: float
+    rotations: np.ndarray
+    translations: np.ndarray
+    weights: np.ndarray
+
+    @property
+    def frame_count(self) -> int:
+        return int(self.rotations.shape[0])
+
+    @property
+    def duration(self) -> float:
+        """Seconds from the first to one past the last frame."""
+        return self.frame_count / self.frames_per_second
+
+
+@dataclass(frozen=True)
+class Scene:
+    """An asset as the server sees it.
+
+    ``joints`` are the skeleton's joint names (the GLB's node names),
+    ``hanim`` their H-Anim names ("" when unmapped), ``root`` the first joint
+    without a parent, ``rest_*`` the rest pose (metres), ``blend_shapes`` the
+    union of the clips' channels, ``clips`` the clips in stage order (at least
+    one: an asset without clips gets ``rest``, one frame of the rest pose).
+    """
+
+    name: str
+    joints: tuple[str, ...]
+    hanim: tuple[str, ...]
+    parents: np.ndarray
+    root: int
+    rest_rotations: np.ndarray
+    rest_translations: np.ndarray
+    blend_shapes: tuple[str, ...]
+    clips: tuple[Clip, ...]
+    frames_per_second: float
+    meters_per_unit: float
+    speech_audio: Path | None = None
+    extras: dict = field(default_factory=dict)
+
+    def clip(self, name: str) -> Clip | None:
+        for clip in self.clips:
+            if clip.name == name:
+                return clip
+        return None
+
+
+def read_scene(asset: Asset) -> Scene:
+    """The streamable scene of an open asset (see :class:`Scene`)."""
+    skel_prim = find_skeleton_prim(asset)
+    skeleton = read_skeleton(skel_prim)
+    joint_paths = list(skeleton.joint_paths())
+    meters = asset.meters_per_unit or 1.0
+    fps = asset.time_codes_per_second or 24.0
+    raw = []
+    names: list[str] = []
+    for prim in find_animations(asset.stage):
+        animation = read_animation(prim, include_blend_shapes=True)
+        translations, rotations = animation_in_skeleton_order(animation, joint_paths, skeleton)
+        tokens, weights = blend_shape_weights(prim, animation["times"])
+        for token in tokens:
+            if token not in names:
+                names.append(token)
+        clip_fps = float(prim.GetCustomDataByKey("vrz:framesPerSecond") or fps)
+        raw.append((prim.GetName(), clip_fps, rotations, translations * meters, tokens, weights))
+    clips = []
+    for name, clip_fps, rotations, translations, tokens, weights in raw:
+        frame_count = rotations.shape[0]
+        table = np.zeros((frame_count, len(names)), dtype=np.float32)
+        if weights is not None:
+            columns = [names.index(token) for token in tokens]
+            table[:, columns] = weights
+        clips.append(Clip(name, clip_fps, quat.normalize(rotations).astype(np.float32),
+                          translations.astype(np.float32), table))
+    if not clips:
+        clips.append(Clip("rest", fps, skeleton.rest_rotations[None].astype(np.float32),
+                          (skeleton.rest_translations * meters)[None].astype(np.float32),
+                          np.zeros((1, 0), dtype=np.float32)))
+    roots = np.flatnonzero(skeleton.parents < 0)
+    audio = asset.folder / "speech.wav"
+    return Scene(
+        name=asset.name,
+        joints=tuple(skeleton.joint_names),
+        hanim=hanim_joint_names(skel_prim, skeleton.joint_count),
+        parents=skeleton.parents.copy(),
+        root=int(roots[0]) if len(roots) else 0,
+        rest_rotations=skeleton.rest_rotations.astype(np.float32),
+        rest_translations=(skeleton.rest_translations * meters).astype(np.float32),
+        blend_shapes=tuple(names),
+        clips=tuple(clips),
+        frames_per_second=float(clips[0].frames_per_second),
+        meters_per_unit=float(meters),
+        speech_audio=audio if audio.is_file() else None,
+    )
+
+
+def layer_files(asset: Asset) -> dict[Path, str]:
+    """Resolved path of each entity layer and of the root layer → its entity ("root" for the root layer)."""
+    files = {asset.root_path.resolve(): "root"}
+    for entity in asset.entities():
+        files[asset.layer_path(entity)] = entity
+    return files
+
+
+def reload_changed(asset: Asset, view, paths) -> tuple[list[str], bool]:
+    """Reload the asset's layers among ``paths`` (files changed on disk); return (entities reloaded, stage changed).
+
+    Only those layers are reloaded; the view's change notices say whether the
+    composed stage changed (a layer rewritten with the same content does not).
+    """
+    files = layer_files(asset)
+    reloaded = []
+    view.changes()
+    with quiet_usd():
+        for path in paths:
+            entity = files.get(Path(path).resolve())
+            if entity is None:
+                continue
+            layer = asset.stage.GetRootLayer() if entity == "root" else asset.layer(entity)
+            if not os.path.isfile(layer.realPath or ""):
+                continue
+            try:
+                layer.Reload(force=True)
+            except Exception as error:  # a half-written file from a non-atomic writer: keep the old content
+                raise BadDataError(f"cannot reload the {entity!r} layer: {error}", where=path) from None
+            reloaded.append(entity)
+    return reloaded, bool(view.changes())
+
+
+def write_recorded_clip(asset: Asset, scene: Scene, clip: str, rotations: np.ndarray, translations: np.ndarray,
+                        frames_per_second: float) -> None:
+    """Write recorded local rotations (F, J, 4) and translations (F, J, 3, metres) as clip ``clip`` of the motion layer.
+
+    Through the motion layer's Controller: the layer file is replaced
+    atomically and no other layer may change.
+    """
+    skel_prim = find_skeleton_prim(asset)
+    skeleton: Skeleton = read_skeleton(skel_prim)
+    meters = asset.meters_per_unit or 1.0
+    write_motion_clip(asset, skeleton, clip, np.asarray(translations, dtype=np.float64) / meters,
+                      quat.normalize(np.asarray(rotations, dtype=np.float64)),
+                      frames_per_second=frames_per_second, source_name="vrz serve", bind=False)
