@@ -74,6 +74,7 @@ async def _clients(origin: str, count: int, stalled: int, seconds: float, encodi
             await connection.recv()
             connected += 1
             if connected == count:
+                start_at[0] = time.monotonic()
                 ready.set()
             await ready.wait()
             last = None
@@ -110,8 +111,6 @@ async def _clients(origin: str, count: int, stalled: int, seconds: float, encodi
     stallers = [asyncio.create_task(staller()) for _ in range(stalled)]
     start_at[0] = time.monotonic() + 3600
     tasks = [asyncio.create_task(reader()) for _ in range(count)]
-    await ready.wait()
-    start_at[0] = time.monotonic()
     await asyncio.gather(*tasks)
     for task in stallers:
         task.cancel()

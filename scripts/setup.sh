@@ -28,7 +28,9 @@ fi
 python3 -m pip install --quiet --disable-pip-version-check -e '.[test,bench]'
 command -v pyenv >/dev/null && pyenv rehash || true
 
-if [ ! -d node_modules/gltf-validator ] || [ ! -d node_modules/mikktspace ] || [ ! -d node_modules/three ] || [ package-lock.json -nt node_modules/.package-lock.json ]; then
+if [ ! -d node_modules/gltf-validator ] || [ ! -d node_modules/mikktspace ] || [ ! -d node_modules/three ] || [ ! -d node_modules/esbuild ] || [ ! -d node_modules/@pixiv/three-vrm ] || [ ! -d node_modules/iwer ] || [ package-lock.json -nt node_modules/.package-lock.json ]; then
   npm ci --no-audit --no-fund --loglevel=error
 fi
+# The runtime page of `vrz serve` (three.js, three-vrm bundled by esbuild into vrz_cli/runtime/dist; wheels ship it).
+node vrz_cli/runtime/build.mjs >/dev/null
 echo "setup: done ($(python3 -c 'import vrz_cli; print("vrz", vrz_cli.__version__)'))" >&2

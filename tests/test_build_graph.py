@@ -44,7 +44,7 @@ def test_build_graph_writes_clips_skeleton_and_graph_prim(walk_graph, walk_asset
     # Each step wrote its own layer: the graph prim only in graph.usda, the clips only in motion.usda.
     assert asset.layer("graph").GetPrimAtPath("/Walks/MotionGraph") and not asset.layer("motion").GetPrimAtPath("/Walks/MotionGraph")
     assert asset.layer("motion").GetPrimAtPath(targets[0]) and not asset.layer("graph").GetPrimAtPath(targets[0])
-    assert walk_graph.strategies == ("S0", "SC") and walk_graph.dropped_frames == (1, 1, 1)
+    assert walk_graph.strategies == ("S0", "SC") and walk_graph.dropped_frames == (4, 1, 1)  # 16_23: frames 0–3
     assert walk_graph.pruned is not None and walk_graph.pruned.removed_nodes > 0
 
 

@@ -197,7 +197,9 @@ def _commands(group=None, prefix=()):
     import click
 
     group = cli if group is None else group
-    for name, command in sorted(group.commands.items()):
+    # list_commands/get_command: lazily loaded commands count too, loaded or not.
+    context = click.Context(group)
+    for name, command in ((name, group.get_command(context, name)) for name in group.list_commands(context)):
         if isinstance(command, click.Group):
             yield from _commands(command, (*prefix, name))
         else:
@@ -220,6 +222,8 @@ _COMMAND_OPTIONS = {
     "track simulate": [("vrz_cli.track", "SimulateOptions")],
     "track live": [("vrz_cli.track_live", "LiveOptions")],
     "bake-muscles": [("vrz_cli.bake_muscles", "BakeMusclesOptions")],
+    "map": [("vrz_cli.map_joints", "MapOptions")],
+    "import-osim": [("vrz_cli.import_osim", "ImportOsimOptions")],
 }
 # Flags whose value is not the field's as is: (field, CLI value -> library value).
 _FLAG_FIELDS = {
@@ -229,6 +233,7 @@ _FLAG_FIELDS = {
     ("speech-sync", "audio_latency"): ("audio_latency_seconds", float),
     ("speech-sync", "video_latency"): ("video_latency_seconds", float),
     ("speech-sync", "listener_distance"): ("listener_distance_m", float),
+    ("import-osim", "fps"): ("time_codes_per_second", float),
 }
 # Commands without an options dataclass, and why their defaults are the CLI's own.
 _OWN_DEFAULTS = {

@@ -54,7 +54,8 @@ def names(wheel) -> set[str]:
 
 def test_wheel_contains_schema_plugin_scripts_and_samples(names):
     for required in ("vrz_cli/usd_schemas/plugInfo.json", "vrz_cli/usd_schemas/generatedSchema.usda",
-                     "vrz_cli/usd_schemas/schema.usda", "vrz_cli/io/gltf/js/validate.mjs", "vrz_cli/cli.py"):
+                     "vrz_cli/usd_schemas/schema.usda", "vrz_cli/io/gltf/js/validate.mjs", "vrz_cli/cli.py",
+                     "vrz_cli/runtime/dist/index.html", "vrz_cli/runtime/dist/runtime.js"):
         assert required in names
     for sample in SAMPLE_FILES:
         assert f"vrz_cli/samples/{sample}" in names, sample

@@ -16,7 +16,7 @@ import os
 import secrets
 import signal
 import string
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 from vrz_cli.errors import BadDataError, UsageError
@@ -36,9 +36,12 @@ class ServeOptions:
     a file holding the access token (16–256 URL-safe characters); None: a
     random one per run. ``record``: keep what remote motion controllers send
     and write it as a clip on stop. ``vmc``: ``"HOST:PORT"`` to also send
-    avatar 0 as VMC. ``cache``: where GLB exports are kept (None:
+    avatar 0 as VMC. ``graph``: a motion graph asset (``build-graph``) for
+    the page's walk-to (``synth --navigate``). ``cache``: where GLB exports are kept (None:
     ``$XDG_CACHE_HOME/vrz/serve``). ``runtime``: the runtime page's folder
     (None: the one installed with vrz). ``max_clients``: connections at once.
+    ``pose_encoding``: "binary" (the protocol) or "json" (each pose as JSON
+    text: the benchmark's baseline; the page does not read it).
     """
 
     host: str = "127.0.0.1"
@@ -51,7 +54,6 @@ class ServeOptions:
     runtime: str | os.PathLike | None = None
     max_clients: int = 256
     pose_encoding: str = "binary"
-    extra: dict = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         if isinstance(self.port, bool) or not isinstance(self.port, int) or not 0 <= self.port <= 65535:
@@ -123,8 +125,7 @@ def make_server(assets, options: ServeOptions):
     if len(assets) > 64:
         raise UsageError(f"at most 64 assets can be served at once, got {len(assets)}")
     folders = [Asset.resolve_root(path).parent for path in assets]
-    if options.graph is not None:
-        Asset.resolve_root(options.graph)
+    graph = None if options.graph is None else Asset.resolve_root(options.graph).parent
     vmc = None
     if options.vmc is not None:
         try:
@@ -140,7 +141,8 @@ def make_server(assets, options: ServeOptions):
                        options.host)
     return Server(folders, token=token, host=options.host, port=options.port, runtime=runtime,
                   cache=Path(options.cache) if options.cache is not None else default_cache(), record=options.record,
-                  vmc=vmc, limits=Limits(max_clients=options.max_clients), pose_encoding=options.pose_encoding)
+                  vmc=vmc, limits=Limits(max_clients=options.max_clients), pose_encoding=options.pose_encoding,
+                  graph=graph)
 
 
 def serve(assets, options: ServeOptions = ServeOptions(), *, announce=None) -> ServeResult:

@@ -31,6 +31,7 @@ import numpy as np
 
 from vrz_cli.core import quat
 from vrz_cli.core import tracking as engine
+from vrz_cli.core import tracking_batch
 from vrz_cli.core import tracking_metrics as metrics
 from vrz_cli.core.limits import check_frame_rate, check_joint_samples
 from vrz_cli.core.skeleton import forward_kinematics
@@ -296,11 +297,11 @@ def track_stream(stream: str | os.PathLike, asset: str | os.PathLike, sensor_map
                         error=BadDataError)
     calibration = engine.calibrate(rig, recorded.calibration, recorded.calibration_time, settings.offset_side)
     started = time.perf_counter()
-    result = engine.track(rig, calibration, recorded.times, recorded.samples, recorded.valid, settings)
+    result = tracking_batch.track(rig, calibration, recorded.times, recorded.samples, recorded.valid, settings)
     seconds = time.perf_counter() - started
     logger.debug("tracked %d frames in %.4f s (%.0f frames/s)", len(recorded.times), seconds,
                  len(recorded.times) / max(seconds, 1e-12))
-    raw = engine.track(rig, calibration, recorded.times, recorded.samples, recorded.valid, replace(settings, robust=False))
+    raw = tracking_batch.track(rig, calibration, recorded.times, recorded.samples, recorded.valid, replace(settings, robust=False))
     skeleton = target.skeleton
     local = engine.full_pose(rig, result.rotations, result.root)
     tracked_joints = sorted(set(rig.order))

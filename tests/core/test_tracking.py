@@ -10,6 +10,7 @@ import pytest
 from conftest import BVH_DIR, REPO
 from vrz_cli.core import quat
 from vrz_cli.core import tracking as engine
+from vrz_cli.core import tracking_batch
 from vrz_cli.core import tracking_metrics as metrics
 from vrz_cli.core.skeleton import forward_kinematics
 from vrz_cli.io.sensor_stream import read_sensor_map
@@ -46,7 +47,7 @@ def test_clean_streams_equal_the_ground_truth(path, joint_map, side, recovery):
     rig, skeleton, simulated = setup(path, joint_map, clean=True, mounting=side, seed=3)
     calibration = engine.calibrate(rig, simulated.calibration, simulated.calibration_time, side)
     options = engine.TrackerOptions(recovery=recovery, offset_side=side)
-    result = engine.track(rig, calibration, simulated.times, simulated.samples, simulated.valid, options)
+    result = tracking_batch.track(rig, calibration, simulated.times, simulated.samples, simulated.valid, options)
     error = engine.rotation_angle(tracked_world(rig, skeleton, result), simulated.truth_world[:, list(rig.order)])
     assert float(error.max()) < 1e-6
     assert np.all(result.states == engine.VALID) and not result.held.any()
@@ -58,7 +59,7 @@ def test_the_formula_is_exact_only_for_its_offset_side():
     # The original's product order is exact for a per-sensor reference frame; a mount on the bone breaks it.
     rig, skeleton, simulated = setup(CMU_WALK, clean=True, mounting="mount", seed=3)
     calibration = engine.calibrate(rig, simulated.calibration, simulated.calibration_time, "reference")
-    result = engine.track(rig, calibration, simulated.times, simulated.samples, simulated.valid, engine.TrackerOptions())
+    result = tracking_batch.track(rig, calibration, simulated.times, simulated.samples, simulated.valid, engine.TrackerOptions())
     error = engine.rotation_angle(tracked_world(rig, skeleton, result), simulated.truth_world[:, list(rig.order)])
     assert math.degrees(float(error.max())) > 5.0
 
@@ -76,7 +77,7 @@ def noisy():
 ], ids=["rho", "damped", "none", "reacquire", "damped-reacquire", "raw", "fast-tau"])
 def test_batch_and_live_engines_agree(noisy, options):
     rig, _, simulated, calibration = noisy
-    result = engine.track(rig, calibration, simulated.times, simulated.samples, simulated.valid, options)
+    result = tracking_batch.track(rig, calibration, simulated.times, simulated.samples, simulated.valid, options)
     live = engine.LiveTracker(rig, calibration, options)
     outputs, states, held = [], [], []
     for frame, time in enumerate(simulated.times):
@@ -98,7 +99,7 @@ def test_robust_mapping_has_fewer_jumps_than_the_raw_one(noisy):
     jumps = {}
     for name, options in {"raw": engine.TrackerOptions(robust=False), "rho": engine.TrackerOptions(),
                           "damped": engine.TrackerOptions(recovery="damped")}.items():
-        result = engine.track(rig, calibration, simulated.times, simulated.samples, simulated.valid, options)
+        result = tracking_batch.track(rig, calibration, simulated.times, simulated.samples, simulated.valid, options)
         jumps[name] = metrics.jumps_per_minute(tracked_world(rig, skeleton, result), simulated.times, truth)
     assert jumps["rho"] < 0.5 * jumps["raw"]
     assert jumps["damped"] < 0.5 * jumps["rho"]
@@ -116,7 +117,7 @@ def test_lag_and_jumps_of_rho_and_damped_recovery_on_the_same_data():
         truths.append(truth)
         for mode in worlds:
             options = engine.TrackerOptions(recovery=mode, reacquire_frames=6)
-            result = engine.track(rig, calibration, simulated.times, simulated.samples, simulated.valid, options)
+            result = tracking_batch.track(rig, calibration, simulated.times, simulated.samples, simulated.valid, options)
             world = tracked_world(rig, skeleton, result)
             worlds[mode].append(world)
             jumps[mode] += int(metrics.jump_frames(world, simulated.times, truth).sum())
@@ -134,7 +135,7 @@ def test_the_redundant_pelvis_sensor_cuts_the_time_without_pelvis_data():
     rig, _, simulated = setup(BVH_DIR / "01_01.bvh", seed=7, dropout_seconds=0.2)
     calibration = engine.calibrate(rig, simulated.calibration, simulated.calibration_time)
     options = engine.TrackerOptions(reacquire_frames=6)
-    result = engine.track(rig, calibration, simulated.times, simulated.samples, simulated.valid, options)
+    result = tracking_batch.track(rig, calibration, simulated.times, simulated.samples, simulated.valid, options)
     position = next(n for n, members in enumerate(rig.joint_sensors) if len(members) == 2)
     front, back = rig.joint_sensors[position]
     alone = [float(np.mean(~simulated.valid[:, s])) for s in (front, back)]
@@ -159,7 +160,7 @@ def run(degrees, valid=None, **options):
     samples = about_z(degrees)[:, None]
     valid = np.ones((len(degrees), 1), dtype=bool) if valid is None else np.asarray(valid)[:, None]
     times = (np.arange(len(degrees)) + 1) / 60.0
-    result = engine.track(rig, calibration, times, samples, valid, engine.TrackerOptions(**options))
+    result = tracking_batch.track(rig, calibration, times, samples, valid, engine.TrackerOptions(**options))
     return np.degrees(engine.rotation_angle(result.rotations[:, 0], quat.IDENTITY)), result
 
 

@@ -49,9 +49,12 @@ def test_preset_names():
 
 @pytest.mark.parametrize("command", ["import-bvh", "import-character"])
 def test_cli_convention_choices_are_the_presets(command):
+    import click
+
     from vrz_cli.cli import cli
 
-    option = next(param for param in cli.commands[command].params if param.name == "convention")
+    loaded = cli.get_command(click.Context(cli), command)
+    option = next(param for param in loaded.params if param.name == "convention")
     assert list(option.type.choices) == ["auto", *hanim.preset_names()]
 
 

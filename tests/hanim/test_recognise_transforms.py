@@ -136,12 +136,16 @@ def _a_pose(parents, positions, truth):
     return positions
 
 
-@pytest.mark.parametrize("source", SOURCES)
-@pytest.mark.parametrize("change", ["renamed", "mirrored", "renamed+mirrored", "helpers", "rerooted", "rerooted-foot",
-                                    "renamed+extras", "renamed+a-pose"])
+CHANGES = ["renamed", "mirrored", "renamed+mirrored", "helpers", "rerooted", "rerooted-foot", "renamed+extras",
+           "renamed+a-pose"]
+# bvhio's rig has no toes and no knee bend: mirrored with its names kept, only the names tell the
+# sides (test_mirrored_rig_without_feet_keeps_its_names_sides).
+STRUCTURE_CASES = [(source, change) for source in SOURCES for change in CHANGES
+                   if not (change == "mirrored" and "bvhio" in source)]
+
+
+@pytest.mark.parametrize(("source", "change"), STRUCTURE_CASES)
 def test_structure_alone_names_the_loa1_joints(source, change):
-    if change == "mirrored" and "bvhio" in source:
-        pytest.skip("no toes or knee bend: only the names tell the sides, so a mirrored rig keeps its names' sides")
     names, parents, positions, tips, truth = _case(source)
     if "helpers" in change:
         names, parents, positions, tips, truth = _with_helpers(names, parents, positions, tips, truth)
@@ -175,6 +179,14 @@ def test_structure_alone_names_the_loa1_joints(source, change):
     if "helpers" in change or "extras" in change:
         extras = ("twist", "Reference", "tail", "sword")
         assert all(name == "" for name, joint in zip(found.hanim_joints, names) if joint.startswith(extras))
+
+
+def test_mirrored_rig_without_feet_keeps_its_names_sides():
+    names, parents, positions, tips, truth = _case("bvh:bvhio_example.bvh")
+    mirrored, _, _ = _mirrored(positions, truth)
+    found = recognise(names, parents, mirrored, tip_lengths=tips)
+    correct, present, wrong = loa1_score(truth, found.hanim_joints)
+    assert (correct, wrong) == (present, 0)
 
 
 def test_mirrored_rig_with_names_left_in_place_warns():

@@ -5,6 +5,9 @@
 //   animate  waits for the avatars, reads options.joint of options.avatar and takes a screenshot twice
 //            (options.gap_ms apart), then presses pause and, once the held pose is drawn, reads it again
 //            with the sequence it came from.
+//   refused  (a wrong token) waits for the page to show the refusal, and reads its state 2.5 s later.
+//   say      types options.text in the say box, presses say and reads how the page scheduled the speech.
+//   walk     picks the floor at world (options.x, options.z) and waits for the server's walk reply.
 //   xr       enters immersive-vr through the page's VRButton (the page is loaded with ?xr=emulate) and
 //            reads the viewer pose of the frames the session renders.
 // Prints one JSON line (the readings); exit 1 on a page error or a time-out (printed on stderr).
@@ -37,6 +40,14 @@ try {
   await page.setViewport({ width: options.width || 960, height: options.height || 640 });
   const started = Date.now();
   await page.goto(url);
+  if (scenario === 'refused') {
+    await page.waitForFunction('window.vrzRuntime && window.vrzRuntime.state.errors.length > 0 && !window.vrzRuntime.state.connected',
+                               { timeout, polling: 50 });
+    await sleep(2500);   // long enough for a reconnect (the first comes after 1 s)
+    report.state = await page.evaluate(() => window.vrzRuntime.state);
+    report.reconnects = report.state.reconnects;
+    throw null;          // done: no avatars to wait for
+  }
   await page.waitForFunction(
     'window.vrzRuntime && window.vrzRuntime.state.ready && window.vrzRuntime.lastAppliedSequence > 0 && window.vrzRuntime.renderedFrames > 3',
     { timeout, polling: 50 });
@@ -67,6 +78,24 @@ try {
     await page.screenshot({ path: path.join(outDir, 'held.png') });
     report.state = await page.evaluate(() => window.vrzRuntime.state);
     report.camera = await page.evaluate(() => window.vrzRuntime.camera());
+  } else if (scenario === 'say') {
+    await page.click('#say-text');
+    await page.type('#say-text', options.text || 'Hello.');
+    await page.click('#say');
+    await page.waitForFunction('window.vrzRuntime.state.lastSpeech !== null || window.vrzRuntime.state.errors.length > 0',
+                               { timeout, polling: 50 });
+    report.speech = await page.evaluate(() => window.vrzRuntime.state.lastSpeech);
+    report.head = await page.evaluate(() => window.vrzRuntime.headPosition(0));
+    report.camera = await page.evaluate(() => window.vrzRuntime.camera());
+    report.state = await page.evaluate(() => window.vrzRuntime.state);
+  } else if (scenario === 'walk') {
+    // A click on the floor at world (x, z), as the page's own floor pick does it.
+    report.sent = await page.evaluate((x, z) => window.vrzRuntime.walkToWorld(x, z), options.x, options.z);
+    await page.waitForFunction('window.vrzRuntime.state.lastWalk !== null || window.vrzRuntime.state.errors.length > 0',
+                               { timeout, polling: 100 });
+    await sleep(options.gap_ms || 1500);
+    report.state = await page.evaluate(() => window.vrzRuntime.state);
+    report.after = await page.evaluate(() => window.vrzRuntime.avatars());
   } else if (scenario === 'xr') {
     report.before = await page.evaluate(() => ({ presenting: window.vrzRuntime.state.xr.presenting,
                                                   button: document.getElementById('VRButton')?.textContent }));
@@ -82,8 +111,10 @@ try {
     throw new Error(`unknown scenario ${scenario}`);
   }
 } catch (error) {
-  failed = true;
-  console.error(String(error && error.message || error));
+  if (error !== null) {
+    failed = true;
+    console.error(String(error && error.message || error));
+  }
 } finally {
   report.page_errors = pageErrors;
   console.log(JSON.stringify(report));

@@ -39,3 +39,28 @@ def runtime(tmp_path) -> Path:
     secret.write_text("outside\n")
     (folder / "link.txt").symlink_to(secret)
     return folder
+
+
+@pytest.fixture(scope="session")
+def walk_graph(tmp_path_factory) -> Path:
+    """The demo's motion graph: CMU 16_23 and 16_27 (the bundled samples) with S0 and a cycle."""
+    from vrz_cli.build_graph import BuildGraphOptions, build_graph
+    from vrz_cli.import_bvh import add_bvh_clip
+
+    folder = tmp_path_factory.mktemp("serve-graph")
+    samples = WALK_BVH.parent
+    library = import_bvh(samples / "walk_16_23.bvh", folder, ImportBvhOptions(skin=None, drop_calibration_frame=True))
+    add_bvh_clip(samples / "walk_16_27.bvh", library.asset_path, ImportBvhOptions(drop_calibration_frame=True))
+    graph = build_graph([library.asset_path.parent], folder / "walk_graph",
+                        BuildGraphOptions(strategy="S0", cycle=True, labels=(("*", "walk"),)))
+    return graph.asset_path.parent
+
+
+@pytest.fixture(scope="session")
+def speaking_asset(walk_asset, tmp_path_factory) -> Path:
+    """The walk with a generated head that has said one sentence (the demo's walk_35_01_speaking)."""
+    from vrz_cli.speech_sync import SpeechSyncOptions, speech_sync
+
+    output = tmp_path_factory.mktemp("serve-speaking") / "speaking"
+    speech_sync(walk_asset, output, SpeechSyncOptions(text="Hello, my name is Bob.", add_face=True))
+    return output

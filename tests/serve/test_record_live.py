@@ -11,6 +11,7 @@ import sys
 import time
 
 import numpy as np
+import pytest
 
 from support.serve_tools import ServeProcess, client, next_json, running_server
 from vrz_cli.server import protocol
@@ -146,3 +147,126 @@ def test_a_layer_rewritten_by_speech_sync_is_reloaded_and_pushed_within_a_second
     length = int.from_bytes(glb[12:16], "little")
     document = json.loads(glb[20:20 + length])
     assert any(primitive.get("targets") for mesh in document["meshes"] for primitive in mesh["primitives"])
+
+
+def test_walk_to_synthesises_on_the_graph_and_streams_the_walk(walk_asset, walk_graph, tmp_path):
+    async def scenario():
+        async with running_server([walk_asset], tmp_path, graph=walk_graph) as server:
+            async with client(server.origin) as (connection, _):
+                await connection.send(json.dumps({"type": "walk_to", "avatar": 0, "x": 1.0, "z": 2.0}))
+                walk = snapshot = None
+                poses = []
+                while walk is None or snapshot is None or len(poses) < 10:
+                    message = await asyncio.wait_for(connection.recv(), 60)
+                    if isinstance(message, bytes):
+                        if walk is not None and snapshot is not None:
+                            poses.append(protocol.unpack_pose(message))
+                        continue
+                    decoded = json.loads(message)
+                    if decoded["type"] == "walk":
+                        walk = decoded
+                    elif decoded["type"] == "snapshot" and decoded["avatars"][0]["clip"] == "walk_to":
+                        snapshot = decoded
+            async with running_server([walk_asset], tmp_path) as plain:
+                async with client(plain.origin) as (connection, _):
+                    await connection.send(json.dumps({"type": "walk_to", "avatar": 0, "x": 1.0, "z": 2.0}))
+                    unavailable = await next_json(connection, "error")
+        return walk, snapshot, poses, unavailable
+
+    walk, snapshot, poses, unavailable = asyncio.run(scenario())
+    assert walk["reached"] is True and walk["frame_count"] > 30
+    avatar = snapshot["avatars"][0]
+    assert avatar["clip"] == "walk_to" and "walk_to" in [clip["name"] for clip in avatar["clips"]]
+    assert all(pose["clip_time"] < walk["frame_count"] / 120 for pose in poses)
+    assert unavailable["code"] == "unavailable"
+    # The walk's first frames start near the origin and move towards the goal.
+    assert np.linalg.norm(poses[0]["translations"][0, [0, 2]]) < 1.0
+
+
+def test_say_serves_the_audio_and_streams_the_visemes_in_time(speaking_asset, walk_asset, tmp_path):
+    import http.client
+
+    from vrz_cli.usd.live import live_speech
+
+    expected = live_speech(Asset.open(speaking_asset), "Open wide.", 120.0)
+
+    async def scenario():
+        async with running_server([speaking_asset, walk_asset], tmp_path) as server:
+            async with client(server.origin) as (connection, snapshot), client(server.origin) as (viewer, _):
+                await connection.send(json.dumps({"type": "say", "avatar": 0, "text": "Open wide."}))
+                speech = await next_json(viewer, "speech", timeout=30)
+                end = speech["weights_start_server_time"] + speech["frame_count"] / speech["frames_per_second"]
+                poses = []
+                while True:
+                    message = await asyncio.wait_for(viewer.recv(), 10)
+                    if isinstance(message, bytes):
+                        pose = protocol.unpack_pose(message)
+                        if pose["avatar"] == 0:
+                            poses.append(pose)
+                            if pose["server_time"] > end + 0.2:
+                                break
+                await connection.send(json.dumps({"type": "say", "avatar": 1, "text": "Hi."}))
+                faceless = await next_json(connection, "error", timeout=30)
+            port = server.port
+
+            def fetch():
+                http_connection = http.client.HTTPConnection("127.0.0.1", port, timeout=10)
+                http_connection.request("GET", speech["audio"])
+                response = http_connection.getresponse()
+                return response.status, response.read()
+
+            status, wav = await asyncio.get_running_loop().run_in_executor(None, fetch)
+        return snapshot, speech, poses, faceless, status, wav
+
+    snapshot, speech, poses, faceless, status, wav = asyncio.run(scenario())
+    names = snapshot["avatars"][0]["blend_shapes"]
+    assert speech["avatar"] == 0 and speech["text"] == "Open wide."
+    assert speech["frame_count"] == len(expected.weights) and speech["duration"] == pytest.approx(expected.duration)
+    assert speech["start_server_time"] - speech["weights_start_server_time"] == pytest.approx(
+        expected.preroll_frames / 120.0)
+    assert speech["head_joint"] == "Head"
+    assert status == 200 and wav[:4] == b"RIFF" and wav == expected.wav
+    columns = [names.index(name) for name in expected.names]
+    during = 0
+    for pose in poses:
+        row = math.floor((pose["server_time"] - speech["weights_start_server_time"]) * 120.0)
+        if 0 <= row < len(expected.weights):
+            np.testing.assert_allclose(pose["weights"][columns], expected.weights[row], atol=1e-6)
+            during += 1
+    assert during > 0.8 * len(expected.weights)
+    assert max(pose["weights"][names.index("jawOpen")] for pose in poses) > 0.2
+    assert faceless["code"] == "say_failed" and "viseme" in faceless["message"]
+
+
+def test_speech_sync_authors_the_audio_as_spatial_at_the_head(speaking_asset):
+    from pxr import UsdGeom, UsdMedia
+
+    asset = Asset.open(speaking_asset)
+    prim = asset.stage.GetPrimAtPath(asset.default_prim.GetPath().AppendChild("SpeechAudio"))
+    audio = UsdMedia.SpatialAudio(prim)
+    assert audio.GetAuralModeAttr().Get() == UsdMedia.Tokens.spatial
+    assert prim.GetCustomDataByKey("vrz:headJoint") == "Head"
+    position = UsdGeom.Xformable(prim).ComputeLocalToWorldTransform(0).ExtractTranslation()
+    # The walk's head when the audio starts: about 1.5 m up (the bind pose would put it 0.4 m above the hips).
+    assert 1.2 < position[1] < 1.8
+
+
+def test_a_symlink_where_the_journal_goes_is_never_written_through(walk_copy, tmp_path):
+    victim = tmp_path / "victim.txt"
+    victim.write_text("keep me\n")
+    (walk_copy / JOURNAL_NAME).symlink_to(victim)
+
+    async def scenario():
+        async with running_server([walk_copy], tmp_path, record=True) as server:
+            async with client(server.origin) as (connection, _):
+                await connection.send(json.dumps({"type": "controller", "avatar": 0, "entity": "motion",
+                                                  "action": "acquire"}))
+                await next_json(connection, "controller")
+                await connection.send(protocol.pack_pose(0, 0, 0.0, 0.0, _rotation(0.1), np.zeros((JOINTS, 3), "f4"),
+                                                         np.zeros(0, "f4")))
+                return await next_json(connection, "error")
+
+    error = asyncio.run(scenario())
+    assert error["code"] == "record_failed"
+    assert victim.read_text() == "keep me\n"
+    assert _recorded_clip(walk_copy) is None

@@ -316,15 +316,64 @@ def test_nan_poses_and_commands_above_the_rate_limit_are_refused(walk_asset, tmp
 
 
 def test_a_stalled_client_gets_a_snapshot_not_a_backlog(walk_asset, tmp_path):
+    import socket
+
+    from websockets.asyncio.client import connect
+
     async def scenario():
         async with running_server([walk_asset], tmp_path) as server:
-            async with client(server.origin) as (connection, _):
+            # A real client that stops reading, with a small receive buffer so the stall reaches the server soon.
+            sock = socket.socket()
+            sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)
+            sock.connect(("127.0.0.1", server.port))
+            sock.setblocking(False)
+            async with connect(f"ws://127.0.0.1:{server.port}/ws", sock=sock, origin=server.origin,
+                               compression=None, max_queue=1, close_timeout=0.5) as connection:
+                await connection.send(json.dumps({"type": "hello", "token": TOKEN, "protocol": 1}))
+                await asyncio.sleep(3.0)
                 state = next(iter(server.clients))
-                # Hold the client's sender (as a stalled socket would): the queue keeps one pose per avatar.
-                state.sender.cancel()
-                await asyncio.sleep(1.5)
-                queued = (len(state.poses), len(state.texts), state.needs_snapshot)
-        return queued
+                queued = (len(state.poses), len(state.texts))
+                snapshots_before = server.snapshots_sent
+                sent_before = server.sent_poses
+                received = []
+                for _ in range(400):
+                    received.append(await asyncio.wait_for(connection.recv(), 10))
+                    if isinstance(received[-1], str) and len(received) > 1:
+                        break
+        return queued, snapshots_before, sent_before, received
 
-    poses, texts, needs_snapshot = _run(scenario())
-    assert poses == 1 and texts == 0 and needs_snapshot is True
+    (poses, texts), snapshots_before, sent_before, received = _run(scenario())
+    # While stalled the server holds one pose for the avatar and no JSON backlog.
+    assert poses <= 1 and texts == 0
+    # 3 s at 120 Hz were produced; the buffers held what fits in the kernel's 64 KiB and the library's write
+    # limit (about 1.3 s of this avatar's 896-byte frames), and the frames in between were dropped.
+    assert sent_before > 300
+    frames = [protocol.unpack_pose(message) for message in received[1:] if isinstance(message, bytes)]
+    assert len(frames) < 200
+    sequences = [frame["sequence"] for frame in frames]
+    assert sequences[-1] - sequences[0] + 1 > len(sequences)
+    # Catching up, the client gets a fresh snapshot (the first message was the hello's), not the missed frames.
+    assert isinstance(received[-1], str) and json.loads(received[-1])["type"] == "snapshot"
+    assert snapshots_before == 1  # the fresh one waits for the socket, it is not queued behind frames
+
+
+def test_every_view_gets_the_same_frames_and_the_client_cap_holds(walk_asset, tmp_path):
+    from websockets.exceptions import InvalidStatus
+
+    async def scenario():
+        async with running_server([walk_asset], tmp_path, limits=Limits(max_clients=2)) as server:
+            async with client(server.origin) as (first, _), client(server.origin) as (second, _):
+                with pytest.raises(InvalidStatus) as refused:
+                    async with client(server.origin):
+                        pass
+                frames_first = {protocol.unpack_pose(frame)["sequence"]: frame
+                                for frame in [await next_binary(first) for _ in range(30)]}
+                frames_second = {protocol.unpack_pose(frame)["sequence"]: frame
+                                 for frame in [await next_binary(second) for _ in range(30)]}
+        return refused.value.response.status_code, frames_first, frames_second
+
+    status, frames_first, frames_second = _run(scenario())
+    assert status == 503
+    common = set(frames_first) & set(frames_second)
+    assert len(common) >= 20
+    assert all(frames_first[sequence] == frames_second[sequence] for sequence in common)

@@ -44,7 +44,10 @@ async def client(origin: str, *, token: str | None = TOKEN, send_origin: str | N
                  max_size: int = 1 << 22):
     """A websockets client, after hello; yields (connection, snapshot) or (connection, None) without hello."""
     header_origin = origin if send_origin == "same" else send_origin
-    async with connect(ws_url(origin), origin=header_origin, max_size=max_size, compression=None) as connection:
+    # No receive limit: a test client that stops reading would otherwise pause the socket, and its closing
+    # handshake would wait behind unread frames for the close timeout.
+    async with connect(ws_url(origin), origin=header_origin, max_size=max_size, compression=None,
+                       max_queue=None) as connection:
         snapshot = None
         if hello:
             message = {"type": "hello", "protocol": 1}

@@ -10,7 +10,8 @@ from vrz_cli.cli import _LibraryChoice, _Option, _echo_lines, _options_default
 @click.command("map")
 @click.argument("skeleton", metavar="SKELETON_OR_ASSET", type=click.Path(exists=True, path_type=str))
 @click.option("-o", "--output", type=click.Path(dir_okay=False, path_type=str), help="Mapping file (TOML) to write.")
-@click.option("--loa", cls=_Option, type=click.Choice(["1", "2"]),
+@click.option("--loa", cls=_Option,
+              type=_LibraryChoice("vrz_cli.map_joints", lambda step: [str(loa) for loa in step.MAP_LOAS]),
               default=_options_default("vrz_cli.map_joints", "MapOptions", "loa"), show_default=True,
               help="1: the 18 LOA-1 joints only; 2: LOA-2 wherever the skeleton has the detail.")
 @click.option("--base", type=_LibraryChoice("vrz_cli.hanim.presets", lambda presets: presets.preset_names()),

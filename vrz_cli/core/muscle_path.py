@@ -39,6 +39,7 @@ from typing import Mapping
 
 import numpy as np
 
+from vrz_cli.core.muscle_wrap import wrapped_lengths
 from vrz_cli.core.osim_functions import Function, evaluate
 
 POINT_KINDS = ("fixed", "conditional", "moving")
@@ -462,9 +463,8 @@ def path_lengths(musculature: Musculature, joint_world, coordinates: Mapping[str
         _fill_inactive(world, active, part_layout)
         part_lengths = _polyline_lengths(world, part_layout)
         if wrapping and any(line.wraps for line in part.action_lines):
-            from vrz_cli.core.muscle_wrap import wrapped_lengths
-
-            part_lengths = wrapped_lengths(part, joint_world, np.swapaxes(world, 1, 2), active, part_lengths)
+            part_lengths = wrapped_lengths(part, joint_world, np.swapaxes(world, 1, 2), active, part_lengths,
+                                           muscle_point_slices(part))
         lengths[:, ~layout.simple] = part_lengths
     if check:
         check_lengths(musculature, lengths)

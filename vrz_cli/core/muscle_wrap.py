@@ -536,12 +536,13 @@ def wrap_segment(wrap, rotation, origin, p1, p2, method: str = "hybrid", refine:
 
 
 def wrapped_lengths(musculature, joint_world: np.ndarray, filled: np.ndarray, active: np.ndarray,
-                    lengths: np.ndarray) -> np.ndarray:
-    """``lengths`` (F, M) with each wrapping muscle's column replaced by its wrapped path length."""
-    from vrz_cli.core.muscle_path import muscle_point_slices
+                    lengths: np.ndarray, slices) -> np.ndarray:
+    """``lengths`` (F, M) with each wrapping muscle's column replaced by its wrapped path length.
 
+    ``slices[m]`` is muscle ``m``'s range on the point axis of ``filled``/``active``
+    (``muscle_path.muscle_point_slices``).
+    """
     lengths = lengths.copy()
-    slices = muscle_point_slices(musculature)
     frames_by_wrap = {}
     for index, line in enumerate(musculature.action_lines):
         if not line.wraps:

@@ -664,8 +664,3 @@ class LiveTracker:
         rotations = np.array(self.outputs)[None]
         root = None if self.root is None else np.array(self.root)[None]
         return full_pose(self.rig, rotations, root)[0]
-
-
-# The batch engine lives in its own module and is re-exported here (imported last: it uses the state machine
-# defined above).
-from vrz_cli.core.tracking_batch import track  # noqa: E402

@@ -27,7 +27,7 @@ try {
   await esbuild.build({
     entryPoints: { 'runtime': path.join(src, 'main.js'), 'xr-emulate': path.join(src, 'xr-emulate.js') },
     bundle: true, format: 'esm', target: 'es2020', minify: true, sourcemap: false, legalComments: 'eof',
-    outdir: temporary, logLevel: 'warning',
+    outdir: temporary, logLevel: 'silent',
     // main.js imports the emulator at run time, only when asked; it stays a separate file.
     external: ['./xr-emulate.js'],
     nodePaths: [path.join(here, '..', '..', 'node_modules')],
@@ -38,6 +38,10 @@ try {
   console.log(`built the vrz runtime in ${out}`);
 } catch (error) {
   await rm(temporary, { recursive: true, force: true });
-  console.error(`build_runtime: ${error && error.message || error}`);
+  // One line per esbuild error, `file:line:column: what`; else the error's message.
+  const lines = error && Array.isArray(error.errors) && error.errors.length
+    ? error.errors.map(e => (e.location ? `${e.location.file}:${e.location.line}:${e.location.column}: ` : '') + e.text)
+    : [String(error && error.message || error)];
+  for (const line of lines) console.error(`build_runtime: ${line}`);
   process.exit(1);
 }

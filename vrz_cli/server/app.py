@@ -42,6 +42,8 @@ from vrz_cli.server.journal import JOURNAL_NAME, Journal
 logger = logging.getLogger(__name__)
 
 LOOPBACK = ("127.0.0.1", "localhost", "::1")
+SPEECH_LEAD_SECONDS = 0.5
+"""Time from a speech message to its first weight frame: the pages fetch and decode the WAV meanwhile."""
 
 
 @dataclass(frozen=True)
@@ -106,7 +108,7 @@ class Server:
 
     def __init__(self, folders, *, token: str, host: str = "127.0.0.1", port: int = 8765, runtime: Path | None = None,
                  cache: Path, record: bool = False, vmc: tuple[str, int] | None = None, limits: Limits = Limits(),
-                 pose_encoding: str = "binary") -> None:
+                 pose_encoding: str = "binary", graph: Path | None = None) -> None:
         self.folders = [Path(folder) for folder in folders]
         self.token = token
         self.host = host
@@ -115,6 +117,9 @@ class Server:
         self.record = record
         self.limits = limits
         self.pose_encoding = pose_encoding
+        self.graph = None if graph is None else Path(graph)
+        self._walking = False
+        self._speaking = False
         self.worker = UsdWorker(cache)
         self.avatars: list[Avatar] = []
         self.clients: set[Client] = set()
@@ -248,6 +253,8 @@ class Server:
         if avatar_id >= len(self.avatars):
             return None
         avatar = self.avatars[avatar_id]
+        if parts[1] in avatar.audio:
+            return resolve_static(avatar.audio[parts[1]].parent, parts[1])
         if parts[1] != f"{avatar.glb_hash}.glb":
             return None
         return resolve_static(avatar.glb_path.parent, avatar.glb_path.name)
@@ -273,6 +280,12 @@ class Server:
             client.wake.set()
 
     async def _sender(self, client: Client) -> None:
+        try:
+            await self._send_loop(client)
+        except ConnectionClosed:
+            pass  # the handler sees the close and cleans up
+
+    async def _send_loop(self, client: Client) -> None:
         connection = client.connection
         while True:
             await client.wake.wait()
@@ -394,8 +407,12 @@ class Server:
         if kind == "controller":
             self._controller(client, avatar, command["entity"], command["action"])
             return
-        if kind in ("say", "walk_to"):
-            raise protocol.ProtocolError("unavailable", f"{kind} is not available in this server")
+        if kind == "walk_to":
+            await self._walk_to(client, avatar, command["x"], command["z"])
+            return
+        if kind == "say":
+            await self._say(avatar, command["text"])
+            return
         if kind == "play":
             if not avatar.play(now, command["clip"]):
                 raise protocol.ProtocolError("unknown_clip", f"avatar {avatar.id} has no clip {command['clip'][:200]!r}")
@@ -405,6 +422,50 @@ class Server:
             avatar.set_time(now, min(command["time"], avatar.clip.duration))
         elif kind == "speed":
             avatar.set_speed(now, command["speed"])
+        self.broadcast_snapshot()
+
+    async def _say(self, avatar: Avatar, text: str) -> None:
+        """Speak ``text`` on ``avatar``: the WAV is served, every view gets a speech message, the weights stream."""
+        if "speech" in avatar.controllers:
+            raise protocol.ProtocolError("busy", f"the speech of avatar {avatar.id} has a controller")
+        if self._speaking:
+            raise protocol.ProtocolError("busy", "another utterance is being synthesised")
+        self._speaking = True
+        try:
+            loop = asyncio.get_running_loop()
+            speech, audio = await loop.run_in_executor(self.worker.executor, self.worker.say, avatar.asset, text,
+                                                       avatar.frames_per_second)
+        except Exception as error:  # bad text, no face, a failing engine: the client's error, not the server's
+            raise protocol.ProtocolError("say_failed", str(error)[:300]) from None
+        finally:
+            self._speaking = False
+        message = avatar.start_speech(speech, audio, time.monotonic() + SPEECH_LEAD_SECONDS)
+        if not message:
+            raise protocol.ProtocolError("say_failed", f"avatar {avatar.id} shows none of the speech's blend shapes")
+        text_message = protocol.dumps(message)
+        for other in self.clients:
+            self._queue_text(other, text_message)
+
+    async def _walk_to(self, client: Client, avatar: Avatar, x: float, z: float) -> None:
+        """Synthesise a walk to (x, z) on the --graph asset and play it once on ``avatar`` (one walk at a time)."""
+        if self.graph is None:
+            raise protocol.ProtocolError("unavailable", "walk_to needs the server started with --graph")
+        if "motion" in avatar.controllers:
+            raise protocol.ProtocolError("busy", f"the motion of avatar {avatar.id} has a controller")
+        if self._walking:
+            raise protocol.ProtocolError("busy", "another walk is being planned")
+        self._walking = True
+        try:
+            loop = asyncio.get_running_loop()
+            clip, reached = await loop.run_in_executor(self.worker.executor, self.worker.walk_to, self.graph, x, z,
+                                                       avatar.scene)
+        except Exception as error:  # a VrzError of synth, or a graph that does not fit: the client's error
+            raise protocol.ProtocolError("walk_failed", str(error)[:300]) from None
+        finally:
+            self._walking = False
+        avatar.play_once(time.monotonic(), clip)
+        self._queue_text(client, protocol.dumps({"type": "walk", "avatar": avatar.id, "x": x, "z": z,
+                                                 "reached": bool(reached), "frame_count": clip.frame_count}))
         self.broadcast_snapshot()
 
     def _controller(self, client: Client, avatar: Avatar, entity: str, action: str) -> None:
@@ -461,7 +522,11 @@ class Server:
             rotations /= norms[:, None]
             avatar.live_pose = (rotations, pose["translations"].copy())
             if self.record:
-                self._journal(avatar).append(*avatar.live_pose)
+                try:
+                    self._journal(avatar).append(*avatar.live_pose)
+                except OSError as error:  # a full disk or a foreign file in the way: the stream goes on
+                    logger.error("%s: cannot record (%s)", avatar.folder, error)
+                    raise protocol.ProtocolError("record_failed", "the server cannot record this avatar") from None
         if blends:
             avatar.live_weights = pose["weights"].copy()
 

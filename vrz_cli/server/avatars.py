@@ -122,6 +122,48 @@ class UsdWorker:
         journal.remove()
         return len(rotations)
 
+    def walk_to(self, graph: Path, x: float, z: float, scene):
+        """A clip ``walk_to`` synthesised on the motion graph asset ``graph`` to (x, z) metres, for ``scene``'s skeleton.
+
+        Runs ``synth --navigate`` into a scratch folder of the cache (removed
+        after); BadDataError when the graph's skeleton is not the avatar's.
+        Returns (clip, reached).
+        """
+        import shutil
+        import tempfile
+
+        from vrz_cli.errors import BadDataError
+        from vrz_cli.synth import SynthOptions, synth
+        from vrz_cli.usd.live import Clip, read_scene
+        from vrz_cli.usd.stage import Asset
+
+        self.cache.mkdir(parents=True, exist_ok=True)
+        scratch = Path(tempfile.mkdtemp(prefix=".walk-", dir=self.cache))
+        try:
+            result = synth(graph, scratch / "walk", SynthOptions(goal=(x, z), name="walk_to"))
+            walked = read_scene(Asset.open(scratch / "walk"))
+            if tuple(walked.joints) != tuple(scene.joints):
+                raise BadDataError(f"the motion graph's skeleton ({len(walked.joints)} joints) is not the avatar's "
+                                   f"({len(scene.joints)} joints)", where=graph)
+            clip = walked.clip("walk_to")
+            weights = np.zeros((clip.frame_count, len(scene.blend_shapes)), dtype=np.float32)
+            return Clip("walk_to", clip.frames_per_second, clip.rotations, clip.translations, weights), result.reached
+        finally:
+            shutil.rmtree(scratch, ignore_errors=True)
+
+    def say(self, asset, text: str, frames_per_second: float):
+        """(LiveSpeech, WAV path in the cache named by its content hash) for ``text`` spoken by the asset."""
+        from vrz_cli.io.atomic import atomic_output
+        from vrz_cli.usd.live import live_speech
+
+        speech = live_speech(asset, text, frames_per_second)
+        target = self.cache / f"{hashlib.sha256(speech.wav).hexdigest()[:16]}.wav"
+        if not target.is_file():
+            self.cache.mkdir(parents=True, exist_ok=True)
+            with atomic_output(target) as temporary:
+                temporary.write_bytes(speech.wav)
+        return speech, target
+
     def close(self) -> None:
         self.executor.shutdown(wait=True)
 
@@ -153,8 +195,13 @@ class Avatar:
         self.playing = True
         self.speed = 1.0
         self.controllers: dict[str, object] = {}
+        self.looping = True
         self.live_pose: tuple[np.ndarray, np.ndarray] | None = None
         self.live_weights: np.ndarray | None = None
+        self.speech_track: tuple[float, float, np.ndarray, np.ndarray] | None = None
+        """(server time of frame 0, frames per second, blend-shape columns, weights (F, C)) of live speech."""
+        self.audio: dict[str, Path] = {}
+        """Served WAV file name → cache path (the latest few utterances)."""
         self.journal: Journal | None = None
         self.recording_clip: str | None = None
         self._anchor = (0.0, 0.0)
@@ -166,7 +213,10 @@ class Avatar:
         self.glb_hash = loaded.glb_hash
         self.glb_path = loaded.glb_path
         current = getattr(self, "clip", None)
-        self.clip = (self.scene.clip(current.name) if current is not None else None) or self.scene.clips[0]
+        if current is None or self.looping or current.rotations.shape[1] != len(self.scene.joints):
+            # A walk being played stays (while the skeleton does) until it is replaced.
+            self.clip = (self.scene.clip(current.name) if current is not None else None) or self.scene.clips[0]
+            self.looping = True
         if self.live_pose is not None and self.live_pose[0].shape[0] != len(self.scene.joints):
             self.live_pose = None
         if self.live_weights is not None and self.live_weights.shape[0] != len(self.scene.blend_shapes):
@@ -180,10 +230,20 @@ class Avatar:
         anchor_time, anchor_clip = self._anchor
         value = anchor_clip + (self.speed * (now - anchor_time) if self.playing else 0.0)
         duration = self.clip.duration
+        if not self.looping:
+            # A walk plays once and holds its last frame.
+            return min(max(value, 0.0), max(duration - 1.0 / self.clip.frames_per_second, 0.0))
         return value % duration if duration > 0 else 0.0
 
     def set_time(self, now: float, clip_time: float) -> None:
         self._anchor = (now, float(clip_time))
+
+    def play_once(self, now: float, clip) -> None:
+        """Play ``clip`` (not one of the asset's: a walk) from its start, once."""
+        self.clip = clip
+        self.looping = False
+        self.playing = True
+        self.set_time(now, 0.0)
 
     def play(self, now: float, clip_name: str | None) -> bool:
         if clip_name is not None:
@@ -192,6 +252,7 @@ class Avatar:
                 return False
             if clip is not self.clip:
                 self.clip = clip
+                self.looping = True
                 self.set_time(now, 0.0)
         self.set_time(now, self.clip_time(now))
         self.playing = True
@@ -216,7 +277,34 @@ class Avatar:
         weights = self.clip.weights[frame]
         if self.live_weights is not None and "speech" in self.controllers:
             weights = self.live_weights
+        elif self.speech_track is not None:
+            start, fps, columns, table = self.speech_track
+            row = int(math.floor((now - start) * fps))
+            if row >= len(table):
+                self.speech_track = None
+            elif row >= 0:
+                weights = weights.copy()
+                weights[columns] = table[row]
         return clip_time, rotations, translations, weights
+
+    def start_speech(self, speech, audio: Path, start: float) -> dict:
+        """Drive the face with ``speech`` from server time ``start`` (its first weight frame); the speech message."""
+        lookup = {name: index for index, name in enumerate(self.scene.blend_shapes)}
+        pairs = [(lookup[name], column) for column, name in enumerate(speech.names) if name in lookup]
+        if not pairs:
+            return {}
+        columns = np.array([target for target, _ in pairs], dtype=np.int64)
+        table = speech.weights[:, [source for _, source in pairs]].astype(np.float32)
+        self.speech_track = (start, speech.frames_per_second, columns, table)
+        self.audio[audio.name] = audio
+        while len(self.audio) > 8:
+            self.audio.pop(next(iter(self.audio)))
+        head = next((index for index, name in enumerate(self.scene.hanim) if name == "skullbase"), None)
+        return {"type": "speech", "avatar": self.id, "text": speech.text, "audio": f"/assets/{self.id}/{audio.name}",
+                "start_server_time": start + speech.preroll_frames / speech.frames_per_second,
+                "weights_start_server_time": start, "frames_per_second": speech.frames_per_second,
+                "frame_count": int(len(table)), "duration": speech.duration,
+                "head_joint": None if head is None else self.scene.joints[head]}
 
     def describe(self, now: float) -> dict:
         """The avatar's entry in a snapshot."""
@@ -225,7 +313,7 @@ class Avatar:
             "id": self.id, "name": scene.name, "glb": f"/assets/{self.id}/{self.glb_hash}.glb",
             "frames_per_second": self.frames_per_second,
             "clips": [{"name": clip.name, "frame_count": clip.frame_count, "frames_per_second": clip.frames_per_second}
-                      for clip in scene.clips],
+                      for clip in (*scene.clips, *(() if self.looping else (self.clip,)))],
             "clip": self.clip.name, "playing": self.playing, "speed": self.speed, "time": self.clip_time(now),
             "joints": list(scene.joints), "hanim": list(scene.hanim), "parents": [int(p) for p in scene.parents],
             "blend_shapes": list(scene.blend_shapes),

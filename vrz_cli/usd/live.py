@@ -56,7 +56,7 @@ class Scene:
     ``joints`` are the skeleton's joint names (the GLB's node names),
     ``hanim`` their H-Anim names ("" when unmapped), ``root`` the first joint
     without a parent, ``rest_*`` the rest pose (metres), ``blend_shapes`` the
-    union of the clips' channels, ``clips`` the clips in stage order (at least
+    union of the clips' channels and then the bound meshes' other blend shapes, ``clips`` the clips in stage order (at least
     one: an asset without clips gets ``rest``, one frame of the rest pose).
     """
 
@@ -99,6 +99,8 @@ def read_scene(asset: Asset) -> Scene:
                 names.append(token)
         clip_fps = float(prim.GetCustomDataByKey("vrz:framesPerSecond") or fps)
         raw.append((prim.GetName(), clip_fps, rotations, translations * meters, tokens, weights))
+    # Every bound mesh's blend shapes too, so live speech can drive a face no clip animates yet.
+    names += [name for name in _mesh_blend_shapes(asset, skel_prim) if name not in names]
     clips = []
     for name, clip_fps, rotations, translations, tokens, weights in raw:
         frame_count = rotations.shape[0]
@@ -128,6 +130,61 @@ def read_scene(asset: Asset) -> Scene:
         meters_per_unit=float(meters),
         speech_audio=audio if audio.is_file() else None,
     )
+
+
+@dataclass(frozen=True)
+class LiveSpeech:
+    """An utterance for a live avatar: ``weights`` (F, len(names)) at ``frames_per_second``, frame
+    ``preroll_frames`` at the audio's start; ``wav`` the 16-bit mono WAV file's bytes, ``duration`` its seconds."""
+
+    text: str
+    names: tuple[str, ...]
+    weights: np.ndarray
+    frames_per_second: float
+    preroll_frames: int
+    wav: bytes
+    duration: float
+
+
+def live_speech(asset: Asset, text: str, frames_per_second: float) -> LiveSpeech:
+    """Speak ``text`` for the open asset as ``speech-sync`` would (espeak, the same coarticulation), writing nothing.
+
+    BadDataError when no face bound to the skeleton shows visemes.
+    """
+    from dataclasses import replace
+
+    from vrz_cli.speech.coarticulation import speech_curves, target_weights
+    from vrz_cli.speech_sync import SpeechSyncOptions, speak
+    from vrz_cli.usd import speech as usd_speech
+    from vrz_cli.usd.integument import bound_mesh_prims
+
+    options = SpeechSyncOptions(text=text)
+    skel_prim = find_skeleton_prim(asset)
+    faces = [usd_speech.face_targets(prim) for prim in bound_mesh_prims(asset.stage, skel_prim)]
+    faces = [face for face in faces if face.has_visemes]
+    if not faces:
+        raise BadDataError("the avatar has no face with viseme blend shapes (speech-sync --add-face makes one)",
+                           where=asset.root_path)
+    utterance = speak(options)
+    coarticulation = replace(options.coarticulation, frames_per_second=float(frames_per_second))
+    curves, preroll = speech_curves(utterance, coarticulation)
+    names, weights = target_weights(curves, faces, emotion=None, emotion_intensity=1.0,
+                                    duration_seconds=utterance.duration + preroll / frames_per_second)
+    return LiveSpeech(text, tuple(names), np.asarray(weights, dtype=np.float32), float(frames_per_second),
+                      int(preroll), utterance.wav_bytes, float(utterance.duration))
+
+
+def _mesh_blend_shapes(asset: Asset, skel_prim) -> list[str]:
+    """Blend-shape names of the meshes bound to the skeleton, in stage order."""
+    from vrz_cli.usd.integument import bound_mesh_prims
+    from vrz_cli.usd.speech import face_targets
+
+    names: list[str] = []
+    for prim in bound_mesh_prims(asset.stage, skel_prim):
+        for name in face_targets(prim).blend_shapes:
+            if name not in names:
+                names.append(name)
+    return names
 
 
 def layer_files(asset: Asset) -> dict[Path, str]:

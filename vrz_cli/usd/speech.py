@@ -15,9 +15,13 @@ the stage's current EditTarget (the speech layer's controller).
 * ``<Root>/SpeechAudio``, a UsdMedia ``SpatialAudio``: ``filePath`` is
   ``./speech.wav`` (:data:`AUDIO_FILE`, 16-bit PCM mono, beside the layer in
   the asset folder); ``playbackMode`` ``onceFromStartToEnd`` from
-  ``startTime`` to ``endTime`` in time codes. ``auralMode`` is
-  ``nonSpatial``: a prim cannot follow the head joint, and the listener
-  distance is already folded into the visual offset.
+  ``startTime`` to ``endTime`` in time codes. ``auralMode`` is ``spatial``,
+  translated to the head joint's position when the audio starts (H-Anim
+  ``skullbase``, else the highest end joint; posed by the skeleton's bound
+  animation), whose name is in customData ``vrz:headJoint``
+  for runtimes that follow the animated joint (a prim cannot); ``nonSpatial``
+  on a stage without a skeleton. The listener distance is also folded into
+  the visual offset.
 * ``blendShapes`` and ``blendShapeWeights`` time samples on the face's
   SkelAnimation (:func:`write_blend_shape_weights`). **Which animation:** the
   skeleton's bound animation (``skel:animationSource``) when it has one, as
@@ -43,7 +47,7 @@ import math
 from types import MappingProxyType
 
 import numpy as np
-from pxr import Sdf, UsdGeom, UsdMedia, UsdSkel, Vt
+from pxr import Gf, Sdf, UsdGeom, UsdMedia, UsdSkel, Vt
 
 from vrz_cli.core.skeleton import forward_kinematics, trs_matrices
 from vrz_cli.errors import BadDataError
@@ -359,6 +363,36 @@ def write_blend_shape_weights(stage, skel_prim, names, weights, time_codes) -> t
 # --------------------------------------------------------------------------- Speech and SpatialAudio
 
 
+def _head_at(stage, time_code: float) -> tuple[str, np.ndarray] | None:
+    """(joint name, skel-space position at ``time_code``) of the first skeleton's head joint (H-Anim
+    ``skullbase``, else the highest end joint), posed by its bound animation (the bind pose without one);
+    None for a stage without a skeleton."""
+    from pxr import Usd
+
+    from vrz_cli.usd.skel import find_skeletons
+
+    skeletons = find_skeletons(stage)
+    if not skeletons:
+        return None
+    skel_prim = skeletons[0]
+    skeleton = read_skeleton(skel_prim)
+    positions = _bind_world(skel_prim, skeleton)[:, :3, 3]
+    hanim_attribute = skel_prim.GetAttribute("hanim:joints")
+    hanim_names = [str(name) for name in (hanim_attribute.Get() or [])] if hanim_attribute else []
+    head_joint = face_geometry.find_head_joint(skeleton.parents, positions, hanim_names, stage_up_axis(stage))
+    position = positions[head_joint]
+    root = UsdSkel.Root.Find(skel_prim)
+    if root:
+        cache = UsdSkel.Cache()
+        cache.Populate(root, Usd.TraverseInstanceProxies())
+        query = cache.GetSkelQuery(UsdSkel.Skeleton(skel_prim))
+        if query and query.GetAnimQuery():
+            posed = query.ComputeJointSkelTransforms(Usd.TimeCode(float(time_code)))
+            if posed is not None and len(posed) == skeleton.joint_count:
+                position = np.array(posed[head_joint].ExtractTranslation(), dtype=np.float64)
+    return skeleton.joint_names[head_joint], position
+
+
 def write_speech_prims(stage, utterance, *, engine: str, voice: str, emotion: str | None, coarticulation,
                        audio_start_time_code: float, end_time_code: float, frames_per_second: float,
                        weights_start_time_code: float, recording: str | None = None) -> None:
@@ -376,7 +410,15 @@ def write_speech_prims(stage, utterance, *, engine: str, voice: str, emotion: st
     root_path = stage.GetDefaultPrim().GetPath()
     audio = UsdMedia.SpatialAudio.Define(stage, root_path.AppendChild(AUDIO_PRIM))
     audio.CreateFilePathAttr(Sdf.AssetPath(f"./{AUDIO_FILE}"))
-    audio.CreateAuralModeAttr(UsdMedia.Tokens.nonSpatial)
+    head = _head_at(stage, audio_start_time_code)
+    if head is None:
+        audio.CreateAuralModeAttr(UsdMedia.Tokens.nonSpatial)
+    else:
+        # Spatial at the head: where it is when the audio starts, and the joint a live runtime follows.
+        joint_name, position = head
+        audio.CreateAuralModeAttr(UsdMedia.Tokens.spatial)
+        audio.AddTranslateOp().Set(Gf.Vec3d(*(float(value) for value in position)))
+        audio.GetPrim().SetCustomDataByKey("vrz:headJoint", joint_name)
     audio.CreatePlaybackModeAttr(UsdMedia.Tokens.onceFromStartToEnd)
     audio.CreateStartTimeAttr(Sdf.TimeCode(audio_start_time_code))
     audio.CreateEndTimeAttr(Sdf.TimeCode(end_time_code))

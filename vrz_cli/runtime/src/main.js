@@ -80,11 +80,12 @@ const avatars = new Map();        // id -> Avatar
 const state = {
   protocol: PROTOCOL, connected: false, snapshots: 0, renderedFrames: 0, receivedDeltas: 0,
   droppedDeltas: 0, lastAppliedSequence: 0, clockOffset: null, errors: [], speeches: 0, ready: false,
+  appliedReports: 0, lastReport: null, reconnects: 0, controller: null, lastSpeech: null, lastWalk: null,
   xr: { presenting: false, frames: 0, viewer: null, referenceSpace: 'local-floor', mode: 'immersive-vr' },
 };
 let socket = null;
 let selected = null;              // avatar id shown in the panel
-const clockSamples = [];          // [local time, server_time - local time]
+const clockSamples = [];          // [local time, server_time - local time], values decreasing
 
 function now() { return performance.now() / 1000; }
 function serverNow() { return state.clockOffset === null ? null : now() + state.clockOffset; }
@@ -92,12 +93,12 @@ function serverNow() { return state.clockOffset === null ? null : now() + state.
 // server_time - local receipt time is the offset minus the one-way latency: its maximum over a
 // window is the offset seen through the fastest delivery.
 function addClockSample(serverTime) {
-  const local = now();
-  clockSamples.push([local, serverTime - local]);
-  while (clockSamples.length && clockSamples[0][0] < local - CLOCK_WINDOW) clockSamples.shift();
-  let best = -Infinity;
-  for (const [, value] of clockSamples) best = Math.max(best, value);
-  state.clockOffset = best;
+  // A sliding-window maximum: the deque keeps only samples larger than every later one.
+  const local = now(), value = serverTime - local;
+  while (clockSamples.length && clockSamples[clockSamples.length - 1][1] <= value) clockSamples.pop();
+  clockSamples.push([local, value]);
+  while (clockSamples[0][0] < local - CLOCK_WINDOW) clockSamples.shift();
+  state.clockOffset = clockSamples[0][1];
 }
 
 class Avatar {
@@ -133,6 +134,7 @@ class Avatar {
     this.mapBlendShapes(root);
     root.traverse(object => { if (object.isMesh) object.frustumCulled = false; });
     this.loaded = true;
+    this.loadedAt = now();
   }
 
   // Snapshot joints -> bones. The exporter writes the skin's joints in the asset skeleton's order,
@@ -159,9 +161,12 @@ class Avatar {
       this.bones = joints.map(name => (byName.has(name) ? nodeObjects.get(byName.get(name)) || null : null));
       this.jointMapping = 'name';
     }
-    const headIndex = joints.findIndex(name => /^(head|j_bip_c_head|mixamorig:head|skullbase)$/i.test(name));
+    // The head: the joint the snapshot's H-Anim names call skullbase, else one named like a head.
+    const hanim = this.info.hanim || [];
+    const skullbase = hanim.indexOf('skullbase');
+    const named = joints.findIndex(name => /^(head|j_bip_c_head|mixamorig:head|skullbase)$/i.test(name));
     const fallback = joints.findIndex(name => /head/i.test(name) && !/(end|top|site)/i.test(name));
-    const index = headIndex >= 0 ? headIndex : fallback;
+    const index = skullbase >= 0 ? skullbase : named >= 0 ? named : fallback;
     this.head = index >= 0 ? this.bones[index] : null;
   }
 
@@ -179,7 +184,9 @@ class Avatar {
   }
 
   addSample(sample) {
-    if (sample.sequence <= this.lastSequence) { state.droppedDeltas += 1; return; }
+    // Sequences are u32 and wrap: a frame is newer when it is less than half the range ahead.
+    if (this.lastSequence >= 0 && ((sample.sequence - this.lastSequence) >>> 0) >= 0x80000000) { state.droppedDeltas += 1; return; }
+    if (sample.sequence === this.lastSequence) { state.droppedDeltas += 1; return; }
     this.lastSequence = sample.sequence;
     this.samples.push(sample);
     const oldest = sample.serverTime - KEEP_SAMPLES;
@@ -339,7 +346,12 @@ function onMessage(event) {
     case 'error': showError(`${message.code || 'error'}: ${message.message || ''}`); break;
     case 'speech': onSpeech(message).catch(error => showError(`speech: ${error.message || error}`)); break;
     case 'state': onAvatarState(message); break;
-    case 'controller': setStatus(`controller ${message.entity || ''} ${message.status || message.granted || ''}`.trim()); break;
+    case 'walk': state.lastWalk = message; setStatus(`walking to (${Number(message.x).toFixed(2)}, ${Number(message.z).toFixed(2)}) m${message.reached === false ? ' (as near as the graph goes)' : ''}`); break;
+    case 'controller':
+      state.controller = message;
+      if (message.granted) setStatus(`controller ${message.entity} of avatar ${message.avatar}: granted`);
+      else showError(`controller ${message.entity} of avatar ${message.avatar}: refused${message.reason ? `: ${message.reason}` : ''}`);
+      break;
     default: break;   // newer message types are ignored by this runtime
   }
 }
@@ -361,6 +373,7 @@ function connect() {
     // 1008: refused (a wrong token or origin); trying again would only be refused again.
     if (event.code === 1008 || event.code === 4001) { showError(`refused by the server: ${event.reason || event.code}`); return; }
     setStatus(`disconnected; reconnecting in ${retryDelay / 1000} s`);
+    state.reconnects += 1;
     setTimeout(connect, retryDelay);
     retryDelay = Math.min(10000, retryDelay * 2);
   });
@@ -382,6 +395,10 @@ const speeches = [];              // [{panner, avatar, source}]
 async function onSpeech(message) {
   const avatar = avatars.get(message.avatar);
   if (!avatar) return;
+  if (message.head_joint) {
+    const index = (avatar.info.joints || []).indexOf(message.head_joint);
+    if (index >= 0 && avatar.bones[index]) avatar.head = avatar.bones[index];
+  }
   const context = audio();
   const response = await fetch(message.audio);
   if (!response.ok) throw new Error(`GET ${message.audio}: HTTP ${response.status}`);
@@ -398,10 +415,16 @@ async function onSpeech(message) {
   const start = message.start_server_time !== undefined ? message.start_server_time : serverNow();
   const heardAtLocal = start - (state.clockOffset || 0) + avatar.delay();
   const lead = heardAtLocal - now() - latency - distance / SPEED_OF_SOUND;
+  const scheduledAt = now();
   if (lead >= 0) source.start(context.currentTime + lead);
   else if (-lead < buffer.duration) source.start(context.currentTime, -lead);   // late: skip what is past
   else return;
   state.speeches += 1;
+  state.lastSpeech = { avatar: avatar.id, audio: message.audio, duration: buffer.duration, distance, latency, lead,
+                       panningModel: panner.panningModel, head: head.toArray(), startServerTime: start,
+                       // local times (s): the source starts, its sound reaches the listener, the lips of audio 0 are drawn
+                       sourceStartLocal: scheduledAt + lead, heardLocal: scheduledAt + lead + latency + distance / SPEED_OF_SOUND,
+                       lipsLocal: heardAtLocal };
   source.addEventListener('ended', () => { speeches.splice(speeches.indexOf(entry), 1); panner.disconnect(); });
 }
 
@@ -468,7 +491,18 @@ element('play').addEventListener('click', () => {
   avatar.info.playing = !playing;
   refreshPanel();
 });
-element('seek').addEventListener('input', event => send({ type: 'seek', avatar: selected, time: Number(event.target.value) }));
+// Dragging the seek bar sends at most 10 seeks a second (the server rate-limits commands), the last one always.
+let seekTimer = null, seekTime = null;
+element('seek').addEventListener('input', event => {
+  seekTime = Number(event.target.value);
+  if (seekTimer !== null) return;
+  send({ type: 'seek', avatar: selected, time: seekTime });
+  seekTime = null;
+  seekTimer = setTimeout(function flush() {
+    seekTimer = null;
+    if (seekTime !== null) { send({ type: 'seek', avatar: selected, time: seekTime }); seekTime = null; seekTimer = setTimeout(flush, 100); }
+  }, 100);
+});
 element('speed').addEventListener('change', event => {
   const speed = Number(event.target.value);
   if (!Number.isFinite(speed)) return;
@@ -526,7 +560,9 @@ let framed = false;
 function frameAvatars() {
   if (framed || !avatars.size) return;
   const all = [...avatars.values()];
-  if (!all.every(avatar => avatar.loaded && avatar.appliedSequence > 0)) return;
+  // An avatar that gets no poses (a stalled stream) is framed in its rest pose after 3 s.
+  if (!all.every(avatar => avatar.loaded)) return;
+  if (!all.every(avatar => avatar.appliedSequence > 0) && now() - Math.max(...all.map(a => a.loadedAt)) < 3) return;
   framed = true;
   const box = new THREE.Box3(), point = new THREE.Vector3();
   for (const avatar of all) {
@@ -574,7 +610,8 @@ renderer.setAnimationLoop(render);
 setInterval(() => {
   for (const avatar of avatars.values()) {
     if (avatar.appliedSequence > 0 || avatar.samples.length) {
-      send({ type: 'applied', sequence: avatar.appliedSequence, avatar: avatar.id, rendered_frames: state.renderedFrames });
+      const report = { type: 'applied', sequence: avatar.appliedSequence, avatar: avatar.id, rendered_frames: state.renderedFrames };
+      if (send(report)) { state.appliedReports += 1; state.lastReport = report; }
     }
   }
 }, REPORT_INTERVAL_MS);
@@ -584,12 +621,14 @@ window.vrzRuntime = {
   state,
   get lastAppliedSequence() { return state.lastAppliedSequence; },
   get renderedFrames() { return state.renderedFrames; },
+  headPosition: id => (avatars.get(id) ? avatars.get(id).headPosition(new THREE.Vector3()).toArray() : null),
   appliedSequence: id => (avatars.get(id) ? avatars.get(id).appliedSequence : null),
   avatars: () => [...avatars.values()].map(a => ({
     id: a.id, name: a.info.name, loaded: a.loaded, jointMapping: a.jointMapping, vrm: Boolean(a.vrm),
     bones: a.bones.filter(Boolean).length, joints: (a.info.joints || []).length,
     morphTargets: a.morphs.reduce((n, list) => n + list.length, 0),
     placement: a.holder.position.toArray(), appliedSequence: a.appliedSequence, clipTime: a.clipTime,
+    fps: a.info.frames_per_second,
   })),
   // World position (metres) of the bone of snapshot joint `name` of avatar `id` as last drawn.
   boneWorldPosition(id, name) {
