@@ -224,6 +224,7 @@ _COMMAND_OPTIONS = {
     "bake-muscles": [("vrz_cli.bake_muscles", "BakeMusclesOptions")],
     "map": [("vrz_cli.map_joints", "MapOptions")],
     "import-osim": [("vrz_cli.import_osim", "ImportOsimOptions")],
+    "serve": [("vrz_cli.serve", "ServeOptions")],
 }
 # Flags whose value is not the field's as is: (field, CLI value -> library value).
 _FLAG_FIELDS = {

@@ -101,7 +101,11 @@ def test_wheel_in_a_clean_venv_runs_the_demo_and_validates_it(wheel, tmp_path):
     python = venv / "bin" / "python"
     site = Path(subprocess.run([str(python), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
                                check=True, capture_output=True, text=True).stdout.strip())
-    (site / "vrz_dependencies.pth").write_text(sysconfig.get_paths()["purelib"] + "\n")
+    # The dependencies as this interpreter sees them (its own site-packages and, from a venv with
+    # system site packages, the base interpreter's), without this checkout's editable install.
+    dependency_folders = dict.fromkeys([sysconfig.get_paths()["purelib"],
+                                        *(entry for entry in sys.path if entry.endswith("site-packages"))])
+    (site / "vrz_dependencies.pth").write_text("".join(f"{folder}\n" for folder in dependency_folders))
     subprocess.run([sys.executable, "-m", "pip", "--python", str(python), "install", "--no-deps", "--no-index", "-q", str(wheel)],
                    check=True, capture_output=True, timeout=300)
     environment = {key: value for key, value in os.environ.items()
