@@ -1,8 +1,9 @@
 """``vrz track live``: drive an avatar from live sensors (VMC over OSC/UDP, or ART DTrack2 ASCII over UDP).
 
-The receiver binds to 127.0.0.1 by default. Until ``vrz serve`` exists to
-take the poses as a remote controller of the motion entity, the poses go to
-a file and out over VMC (:class:`vrz_cli.io.vmc.VmcSender`).
+The receiver binds to 127.0.0.1 by default. The poses go to a file, out over
+VMC (:class:`vrz_cli.io.vmc.VmcSender`) and, with ``serve`` (the URL ``vrz
+serve`` prints), into a running server as the remote controller of an
+avatar's motion entity (:class:`vrz_cli.server.client.MotionController`).
 
 Calibration: the user stands in the avatar's dresspose when the session
 starts; each sensor's first valid sample is its calibration (every sensor
@@ -54,7 +55,9 @@ _RESTART = 30   # datagrams in a row behind the newest one: the sender restarted
 class LiveOptions:
     """Options of ``vrz track live``: the input (``vmc_port`` or ``dtrack_port``, bound to ``bind``), ``send``
     (HOST:PORT for the VMC output, "" for none), ``rate`` (Hz), ``duration`` (s, None: until stopped),
-    ``calibration_time`` (s), ``record`` (a stream file for the raw samples), and the tracker's options as in
+    ``calibration_time`` (s), ``record`` (a stream file for the raw samples), ``serve`` (the URL ``vrz serve``
+    prints, to drive the motion of its avatar named ``avatar``, default the first showing this asset, else avatar
+    0; ``serve_token`` replaces the URL's token), and the tracker's options as in
     :class:`vrz_cli.track.TrackOptions` (degrees, seconds)."""
 
     vmc_port: int | None = None
@@ -65,6 +68,9 @@ class LiveOptions:
     duration: float | None = None
     calibration_time: float = 10.0
     record: str | None = None
+    serve: str | None = None
+    serve_token: str | None = None
+    avatar: str | None = None
     # The tracker's options: the defaults are TrackOptions' (one place sets each).
     recovery: str = TrackOptions.recovery
     tau0: float = TrackOptions.tau0
@@ -98,6 +104,8 @@ class LiveResult:
     step_ms_mean: float
     step_ms_max: float
     record: Path | None
+    served: int = 0
+    serve_avatar: str | None = None
 
     def summary_lines(self) -> list[str]:
         return [
@@ -106,7 +114,9 @@ class LiveResult:
             f"{self.invalid_samples} unusable samples, {self.gaps} frames without any sample; "
             f"{self.sent} VMC bundles sent",
             f"  tracker step {self.step_ms_mean:.4f} ms per frame on average, {self.step_ms_max:.3f} ms at most",
-        ] + ([f"  raw samples recorded in {self.record}"] if self.record else [])
+        ] + ([f"  raw samples recorded in {self.record}"] if self.record else []) + (
+            [f"  {self.served} poses sent to vrz serve as the motion controller of {self.serve_avatar!r}"]
+            if self.serve_avatar is not None else [])
 
 
 class _Receiver:
@@ -231,6 +241,20 @@ class LiveSession:
         self.receiver = _Receiver(protocol, options.bind, int(port), self.map)
         self.address = self.receiver.address
         self.sender = VmcSender(*host_port, self.target.hanim, self.root) if host_port else None
+        self.controller = None
+        if options.serve:
+            from vrz_cli.server.client import MotionController
+
+            asset_path = Path(asset)
+            try:
+                self.controller = MotionController(
+                    options.serve, skeleton.joint_names, token=options.serve_token, avatar_name=options.avatar,
+                    asset_name=asset_path.name if asset_path.is_dir() else asset_path.parent.name)
+            except BaseException:
+                self.receiver.close()
+                if self.sender is not None:
+                    self.sender.close()
+                raise
         self._stop = threading.Event()
         self.calibrated = threading.Event()
 
@@ -325,6 +349,8 @@ class LiveSession:
                         stream.flush()
                         if self.sender is not None:
                             self.sender.send(rotations, translations[0], frame_time)
+                        if self.controller is not None:
+                            self.controller.send(rotations, translations[0], frame_time)
                         frames += 1
                 except KeyboardInterrupt:
                     pass   # Ctrl-C ends the session; what was tracked is kept
@@ -333,6 +359,8 @@ class LiveSession:
             self.receiver.close()
             if self.sender is not None:
                 self.sender.close()
+            if self.controller is not None:
+                self.controller.close()
         if self.record is not None and record_rows:
             self._write_record(record_rows)
         return LiveResult(
@@ -340,7 +368,9 @@ class LiveSession:
             datagrams=self.receiver.datagrams, malformed=self.receiver.malformed, unknown=self.receiver.unknown,
             backwards=self.receiver.backwards, invalid_samples=self.receiver.invalid, gaps=gaps,
             sent=self.sender.sent if self.sender is not None else 0,
-            step_ms_mean=1000.0 * step_total / max(frames, 1), step_ms_max=1000.0 * step_max, record=self.record)
+            step_ms_mean=1000.0 * step_total / max(frames, 1), step_ms_max=1000.0 * step_max, record=self.record,
+            served=self.controller.sent if self.controller is not None else 0,
+            serve_avatar=self.controller.avatar_name if self.controller is not None else None)
 
     def _write_record(self, rows) -> None:
         from vrz_cli.io.atomic import atomic_output

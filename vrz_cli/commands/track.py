@@ -144,14 +144,26 @@ def simulate_command(source, sensor_map, output, joint_map, **values) -> None:
 @click.option("--calibration-time", cls=_Option, type=POSITIVE, default=_live_default("calibration_time"),
               show_default=True, help="Seconds to wait for every sensor's first sample (the dresspose).")
 @click.option("--record", type=click.Path(path_type=Path), help="Also record the incoming samples as a stream file.")
+@click.option("--serve", metavar="URL", help="Drive an avatar of a running vrz serve: the URL it prints "
+                                             "(http://HOST:PORT/#token=…).")
+@click.option("--serve-token-file", type=click.Path(exists=True, dir_okay=False, path_type=Path),
+              help="File holding the token of --serve (instead of the URL's #token=).")
+@click.option("--avatar", help="Name of the served avatar to drive (default: the one showing --to, else the first).")
 @_method_options
 @click.option("--force", is_flag=True, help="Replace existing output files.")
-def live_command(asset, sensor_map, vmc_port, dtrack_port, output, record, duration, **values) -> None:
-    """Drive the avatar of --to from live sensors; write the poses to -o and stream them out over VMC."""
+def live_command(asset, sensor_map, vmc_port, dtrack_port, output, record, duration, serve, serve_token_file,
+                 **values) -> None:
+    """Drive the avatar of --to from live sensors; write the poses to -o, stream them out over VMC and, with
+    --serve, into a running vrz serve as the controller of the avatar's motion."""
     from vrz_cli.track_live import LiveOptions, track_live
 
+    token = None
+    if serve_token_file is not None:
+        if serve is None:
+            raise click.UsageError("--serve-token-file needs --serve")
+        token = serve_token_file.read_text(encoding="utf-8", errors="replace").strip()
     result = track_live(asset, sensor_map, output, LiveOptions(
         vmc_port=vmc_port, dtrack_port=dtrack_port, duration=duration,
-        record=None if record is None else str(record), **values))
+        record=None if record is None else str(record), serve=serve, serve_token=token, **values))
     for line in result.summary_lines():
         click.echo(line)
