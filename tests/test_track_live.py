@@ -12,6 +12,7 @@ import pytest
 
 from conftest import REPO
 from support.cli_tools import run, single_error_line
+from support.vmc_tools import vmc_frame
 from vrz_cli.core import quat
 from vrz_cli.core import tracking as engine
 from vrz_cli.core.skeleton import forward_kinematics
@@ -48,26 +49,6 @@ def start(session):
     thread = threading.Thread(target=target, daemon=True)
     thread.start()
     return thread, outcome
-
-
-def vmc_frame(mapping, samples, valid, frame_time):
-    from pythonosc.osc_bundle_builder import IMMEDIATELY, OscBundleBuilder
-    from pythonosc.osc_message_builder import OscMessageBuilder
-
-    bundle = OscBundleBuilder(IMMEDIATELY)
-    for spec, sample, ok in zip(mapping.sensors, samples, valid):
-        if not ok:
-            continue
-        message = OscMessageBuilder(address="/VMC/Ext/Tra/Pos")
-        message.add_arg(spec.vmc)
-        x, y, z, w = (float(c) for c in sample)
-        for value in (0.0, 1.0, 0.0, -x, -y, z, w):     # right-handed → Unity, as a VMC sender would
-            message.add_arg(value, "f")
-        bundle.add_content(message.build())
-    stamp = OscMessageBuilder(address="/VMC/Ext/T")
-    stamp.add_arg(float(frame_time), "f")
-    bundle.add_content(stamp.build())
-    return bundle.build()
 
 
 def check_last_pose(output, walk, frame):

@@ -18,6 +18,7 @@ from websockets.sync.client import connect
 from conftest import REPO
 from support.cli_tools import run, single_error_line
 from support.serve_tools import TOKEN, ServeProcess, ws_url
+from support.vmc_tools import vmc_frame
 from vrz_cli.io.sensor_stream import read_sensor_map, read_stream
 from vrz_cli.server.protocol import unpack_pose
 from vrz_cli.track import SimulateOptions, load_target, simulate_stream
@@ -76,26 +77,6 @@ def free_udp_port() -> int:
     port = probe.getsockname()[1]
     probe.close()
     return port
-
-
-def vmc_frame(mapping, samples, valid, frame_time):
-    from pythonosc.osc_bundle_builder import IMMEDIATELY, OscBundleBuilder
-    from pythonosc.osc_message_builder import OscMessageBuilder
-
-    bundle = OscBundleBuilder(IMMEDIATELY)
-    for spec, sample, ok in zip(mapping.sensors, samples, valid):
-        if not ok:
-            continue
-        message = OscMessageBuilder(address="/VMC/Ext/Tra/Pos")
-        message.add_arg(spec.vmc)
-        x, y, z, w = (float(c) for c in sample)
-        for value in (0.0, 1.0, 0.0, -x, -y, z, w):     # right-handed → Unity, as a VMC sender would
-            message.add_arg(value, "f")
-        bundle.add_content(message.build())
-    stamp = OscMessageBuilder(address="/VMC/Ext/T")
-    stamp.add_arg(float(frame_time), "f")
-    bundle.add_content(stamp.build())
-    return bundle.build()
 
 
 def test_track_live_drives_the_served_avatar(served, walk_asset, clean_stream, tmp_path):
