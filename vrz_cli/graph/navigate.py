@@ -139,6 +139,7 @@ def met(frame, query) -> bool:
 
 
 _TAU = 2.0 * math.pi
+_atan2, _cos, _hypot, _sin, _sqrt = math.atan2, math.cos, math.hypot, math.sin, math.sqrt
 
 
 def turn_and_go_length(start, x: float, z: float, radius: float) -> float:
@@ -151,23 +152,27 @@ def turn_and_go_length(start, x: float, z: float, radius: float) -> float:
     plain distance would let the search flood everything around the start
     before it turns.
     """
+    # The math functions as module names: this runs for every child state of every navigation query.
     dx, dz = x - start[1], z - start[2]
-    distance = math.hypot(dx, dz)
+    distance = _hypot(dx, dz)
     if radius <= 0.0 or distance < 1e-12:
         return distance
-    cosine, sine = math.cos(start[0]), math.sin(start[0])
+    heading = start[0]
+    cosine, sine = _cos(heading), _sin(heading)
     forward = sine * dx + cosine * dz  # along the facing (sin h, cos h)
     side = cosine * dx - sine * dz  # to the body's left is +X at heading 0
     side = abs(side)
     offset = side - radius  # the goal relative to the centre of the turning circle on its side
     if forward * forward + offset * offset < radius * radius:
         offset = -side - radius  # inside that circle: turn the other way round (mirrored: the point lies beyond the far side)
-    centre_distance = math.hypot(forward, offset)
-    straight = math.sqrt(max(centre_distance * centre_distance - radius * radius, 0.0))
-    turn = (math.atan2(offset, forward) + math.atan2(radius, straight)) % _TAU
+    centre_distance = _hypot(forward, offset)
+    squared = centre_distance * centre_distance - radius * radius
+    straight = _sqrt(squared) if squared > 0.0 else 0.0
+    turn = (_atan2(offset, forward) + _atan2(radius, straight)) % _TAU
     if turn > _TAU - 1e-9:
         turn = 0.0  # straight ahead, up to rounding
-    return max(distance, radius * turn + straight)
+    length = radius * turn + straight
+    return length if length > distance else distance
 
 
 def dubins_length(start, goal, radius: float) -> float:
@@ -232,13 +237,25 @@ class _Guide:
         self.slack = leg.tolerance + (self.radius * leg.heading_tolerance if leg.heading is not None else 0.0)
         self._off: dict[int, float] = {}
         self._clear: dict[tuple, bool] = {}
+        self.remaining = self._remaining_function()
 
-    def remaining(self, frame) -> float:
-        """Estimated metres still to walk from root frame ``frame``."""
-        leg = self.leg
+    def _remaining_function(self):
+        """``remaining(frame)``: estimated metres still to walk from root frame ``frame`` (bound to this leg: it runs
+        for every child of every expansion)."""
+        leg, radius = self.leg, self.radius
         if leg.heading is None:
-            return max(turn_and_go_length(frame, leg.x, leg.z, self.radius) - leg.tolerance, 0.0)
-        return max(dubins_length(frame, (leg.heading, leg.x, leg.z), self.radius) - self.slack, 0.0)
+            x, z, tolerance = leg.x, leg.z, leg.tolerance
+
+            def remaining(frame) -> float:
+                value = turn_and_go_length(frame, x, z, radius) - tolerance
+                return value if value > 0.0 else 0.0
+        else:
+            goal, slack = (leg.heading, leg.x, leg.z), self.slack
+
+            def remaining(frame) -> float:
+                value = dubins_length(frame, goal, radius) - slack
+                return value if value > 0.0 else 0.0
+        return remaining
 
     def off_style(self, macro: Macro) -> float:
         """Seconds of the macro's edges outside the style."""
@@ -326,10 +343,12 @@ def _navigate_pass(tables: SearchTables, guide: _Guide, start_node: int, start_f
         return start_reach, best_remaining, best_error, 0
 
     def key_of(frame) -> tuple[int, int, int]:
-        return (int(round(frame[1] / cell)), int(round(frame[2] / cell)), int(round(frame[0] / HEADING_BIN)) % 24)
+        # round() of a float is already an int.
+        return round(frame[1] / cell), round(frame[2] / cell), round(frame[0] / HEADING_BIN) % 24
 
-    # State i: (parent state, macro that led here, node, frame, quality, duration, extra cost); paths rebuilt from parents.
-    states: list[tuple] = [(-1, None, start_node, start_frame, prefix.quality, prefix.duration, 0.0)]
+    # State i: (parent state, macro that led here, node, frame, quality, duration, extra cost, bin key); paths rebuilt
+    # from parents.
+    states: list[tuple] = [(-1, None, start_node, start_frame, prefix.quality, prefix.duration, 0.0, key_of(start_frame))]
 
     def path_of(index: int) -> tuple[int, ...]:
         pieces = []
@@ -340,7 +359,7 @@ def _navigate_pass(tables: SearchTables, guide: _Guide, start_node: int, start_f
         return prefix.edges + tuple(edge for piece in reversed(pieces) for edge in piece)
 
     def reach_of(index: int) -> _Reach:
-        _, _, node, frame, quality, duration, _ = states[index]
+        _, _, node, frame, quality, duration, _, _ = states[index]
         return _Reach(path_of(index), None, frame, quality, duration, node)
 
     def cost_of(quality: float, duration: float, extra: float) -> float:
@@ -359,64 +378,74 @@ def _navigate_pass(tables: SearchTables, guide: _Guide, start_node: int, start_f
     goal_reach = None
     best_remaining_index = best_error_index = None
     off_weight = guide.off_style_weight * duration_weight
+    # The hot loop (every expansion of every query): names bound once, and the style and obstacle checks
+    # only called when the query has them.
+    styled, floored = guide.style_mask is not None, guide.floor is not None
+    remaining_of, position_goal = guide.remaining, leg.heading is None
+    goal_x, goal_z, tolerance, heuristic_rate = leg.x, leg.z, leg.tolerance, greed * rate
+    heappush, heappop, hypot, cos, sin = heapq.heappush, heapq.heappop, math.hypot, math.cos, math.sin
+    macros_from = tables.macros_from
     while heap and expansions < max_expansions:
-        _, _, _, kind, index = heapq.heappop(heap)
+        _, _, _, kind, index = heappop(heap)
         if kind == 1:
             goal_reach = hits[index]
             break
-        _, _, node, frame, quality, duration, extra = states[index]
-        visitors = closed.setdefault(key_of(frame), [])
+        _, _, node, frame, quality, duration, extra, key = states[index]
+        visitors = closed.setdefault(key, [])
         if node in visitors or len(visitors) >= nodes_per_cell:
             continue
         visitors.append(node)
         expansions += 1
-        cosine, sine = math.cos(frame[0]), math.sin(frame[0])
-        for macro in tables.macros_from(node):
+        heading, x, z = frame
+        cosine, sine = cos(heading), sin(heading)
+        for macro in macros_from(node):
             end = macro.end
-            child_frame = (frame[0] + end[0], frame[1] + cosine * end[1] + sine * end[2], frame[2] - sine * end[1] + cosine * end[2])
-            child_key = key_of(child_frame)
+            child_heading, child_x, child_z = heading + end[0], x + cosine * end[1] + sine * end[2], z - sine * end[1] + cosine * end[2]
+            child_frame = (child_heading, child_x, child_z)
+            child_key = (round(child_x / cell), round(child_z / cell), round(child_heading / HEADING_BIN) % 24)  # key_of, inline
             visitors = closed.get(child_key)
-            child_open = visitors is None or (macro.end_node not in visitors and len(visitors) < nodes_per_cell)
-            centre_x = frame[1] + cosine * macro.centre[0] + sine * macro.centre[1]
-            centre_z = frame[2] - sine * macro.centre[0] + cosine * macro.centre[1]
-            near_goal = math.hypot(centre_x - leg.x, centre_z - leg.z) <= macro.radius + leg.tolerance
+            end_node = macro.end_node
+            child_open = visitors is None or (end_node not in visitors and len(visitors) < nodes_per_cell)
+            centre = macro.centre
+            near_goal = hypot(x + cosine * centre[0] + sine * centre[1] - goal_x,
+                              z - sine * centre[0] + cosine * centre[1] - goal_z) <= macro.radius + tolerance
             if not (child_open or near_goal):
                 continue
-            clear = guide.clear(macro, frame)
-            child_extra = extra + off_weight * guide.off_style(macro)
+            clear = guide.clear(macro, frame) if floored else True
+            child_extra = extra + off_weight * guide.off_style(macro) if styled else extra
             if near_goal:
                 hit = _cut_along(macro, frame, leg, xi)
                 if hit is not None and (clear or (not leg.through and guide.clear(macro, frame, hit[0]))):
                     sample, hit_frame, _ = hit
                     if leg.through:
                         reach = _Reach(path_of(index) + macro.edges, None, child_frame, quality + macro.quality,
-                                       duration + macro.duration, macro.end_node)
+                                       duration + macro.duration, end_node)
                         hit_cost = cost_of(reach.quality, reach.duration, child_extra)
                     else:
                         reach = _reach_in_macro(macro, sample, path_of(index), quality, duration, hit_frame)
                         hit_cost = cost_of(reach.quality, reach.duration, child_extra)
-                        if leg.heading is not None:
+                        if not position_goal:
                             hit_cost += duration_weight * POSE_HIT_SECONDS * _closeness(hit_frame, leg)
                     hits.append(reach)
                     counter += 1
-                    heapq.heappush(heap, (hit_cost, -hit_cost, counter, 1, len(hits) - 1))
+                    heappush(heap, (hit_cost, -hit_cost, counter, 1, len(hits) - 1))
             if not (child_open and clear):
                 continue
             child_quality = quality + macro.quality
             child_duration = duration + macro.duration
-            states.append((index, macro, macro.end_node, child_frame, child_quality, child_duration, child_extra))
-            remaining = guide.remaining(child_frame)
+            states.append((index, macro, end_node, child_frame, child_quality, child_duration, child_extra, child_key))
+            remaining = remaining_of(child_frame)
             if remaining < best_remaining[0]:
                 best_remaining = (remaining, None)
                 best_remaining_index = len(states) - 1
-            error = (math.hypot(child_frame[1] - leg.x, child_frame[2] - leg.z) if leg.heading is None
+            error = (hypot(child_x - goal_x, child_z - goal_z) if position_goal
                      else navigation_error(child_frame, leg, xi)[0])
             if error < best_error[0]:
                 best_error = (error, None)
                 best_error_index = len(states) - 1
             counter += 1
-            child_cost = cost_of(child_quality, child_duration, child_extra)
-            heapq.heappush(heap, (child_cost + greed * rate * remaining, -child_cost, counter, 0, len(states) - 1))
+            child_cost = quality_weight * child_quality + duration_weight * child_duration + child_extra
+            heappush(heap, (child_cost + heuristic_rate * remaining, -child_cost, counter, 0, len(states) - 1))
     if goal_reach is None:
         # The goal may sit in the heap already, cheaper than anything left unexpanded.
         goals = [entry for entry in heap if entry[3] == 1]
