@@ -373,7 +373,7 @@ def build_graph(inputs: Sequence[str | os.PathLike], output: str | os.PathLike,
     roots = library_assets(inputs)
     rules = read_labels_file(options.labels_file) if options.labels_file else ()
     template = NameTemplate.parse(options.labels_from_name) if options.labels_from_name else None
-    assets = [Asset.open(path) for path in roots]
+    assets = Asset.open_many(roots)
     infos = [skeleton_info(asset) for asset in assets]
     read = [asset_clips(asset, info) for asset, info in zip(assets, infos)]
     reference, reference_info, reference_index = _reference(options.reference, assets, infos, read)

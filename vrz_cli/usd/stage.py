@@ -278,6 +278,22 @@ class Asset:
         return path
 
     @classmethod
+    def open_many(cls, paths, *, workers: int | None = None) -> list["Asset"]:
+        """:meth:`open` of every path, in order, on up to ``workers`` threads (default: up to 2).
+
+        Sdf's parser releases the GIL, so two threads read a library of text
+        layers in about half the time. The first path that fails (in order) raises its error.
+        """
+        paths = list(paths)
+        count = min(len(paths), max(1, int(workers if workers is not None else min(2, os.cpu_count() or 1))))
+        if count < 2:
+            return [cls.open(path) for path in paths]
+        from concurrent.futures import ThreadPoolExecutor
+
+        with ThreadPoolExecutor(max_workers=count) as pool:
+            return list(pool.map(cls.open, paths))
+
+    @classmethod
     def open(cls, path: str | os.PathLike, *, only: tuple[str, ...] | None = None) -> "Asset":
         """Open an asset; ``only`` names the default prim's children to compose (all when None)."""
         if printable_path(path) != os.fspath(path):
