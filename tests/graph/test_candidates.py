@@ -20,7 +20,8 @@ from vrz_cli.graph.candidates import (
     frame_features,
     transition_recall,
 )
-from vrz_cli.graph.cost import DistanceBlocks, analysis_grid, block_ranges, direct_theta, fast_arccos
+from vrz_cli.graph.blocks import DistanceBlocks, block_ranges, fast_arccos
+from vrz_cli.graph.cost import analysis_grid, direct_theta
 from vrz_cli.graph.strategies import complete_search
 from vrz_cli.usd.graph_prim import read_motion_graph
 from vrz_cli.usd.stage import Asset

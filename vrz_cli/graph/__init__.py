@@ -5,7 +5,8 @@ Pure numpy, usable without USD. One module per job:
 * :mod:`~vrz_cli.graph.clip`: the :class:`Clip` type, sampling, root frames, rigid 2D transforms about Y;
 * :mod:`~vrz_cli.graph.features`: joint weights by role, posture features and the posture distance;
 * :mod:`~vrz_cli.graph.contacts`: leg length and foot contacts of clips;
-* :mod:`~vrz_cli.graph.cost`: the analysis grid, the transition cost Θ blockwise, its local minima;
+* :mod:`~vrz_cli.graph.cost`: the analysis grid, its features and the transition cost Θ of given pairs;
+* :mod:`~vrz_cli.graph.blocks`: Θ blockwise in float32 (the searches' engine) and its settled local minima;
 * :mod:`~vrz_cli.graph.strategies`: the construction strategies S0/SR/SC/SD and strongly connected components;
 * :mod:`~vrz_cli.graph.graph`: the :class:`MotionGraph` data type;
 * :mod:`~vrz_cli.graph.build`: :func:`build_motion_graph`;
@@ -32,13 +33,13 @@ from vrz_cli.graph.clip import (
     sample_clip,
     smoothstep,
 )
+from vrz_cli.graph.blocks import transition_cost_matrix
 from vrz_cli.graph.contacts import foot_contacts, leg_length
 from vrz_cli.graph.cost import (
     DEFAULT_BLEND_WINDOW,
     DEFAULT_THRESHOLD,
     SAMPLE_WEIGHTS,
     AnalysisGrid,
-    transition_cost_matrix,
     transition_costs,
 )
 from vrz_cli.graph.evaluate import NavigationErrorGrid, navigation_error_grid, navigation_errors

@@ -17,14 +17,14 @@ all stay above θ + margin is missed. On bandai1 it keeps 1,755 of 6,216 tile
 pairs, and finds 99.87 % of the exact transitions (docs/benchmarks.md).
 
 **Chord bound (every tile).** In the block engine
-(:class:`vrz_cli.graph.cost.DistanceBlocks`, ``chord_bound``), the chord
+(:class:`vrz_cli.graph.blocks.DistanceBlocks`, ``chord_bound``), the chord
 ``√(2(1 − x))`` of each joint's angle bounds the angle ``acos x`` from below
 (within 1 % under 0.5 rad), so ``velocity + Σ_k 2 w_k √2·√(1 − x_k)`` bounds D
 and through Θ's three views bounds Θ per sample pair; the arccos (most of the
 engine's cost) runs only on the D samples that a Θ with a bound below θ
 reads, and every Θ below θ comes out as without the bound. ``fast_acos``
 (default on) takes the joint angles from a polynomial
-(:func:`vrz_cli.graph.cost.fast_arccos`), which moves Θ by under 10⁻⁶.
+(:func:`vrz_cli.graph.blocks.fast_arccos`), which moves Θ by under 10⁻⁶.
 
 **k-d tree tiles (``margin=None``, :func:`candidate_tiles`).** A guaranteed
 alternative to the coarse pass: each analysis sample ``i`` gets an embedding
@@ -66,7 +66,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from vrz_cli.errors import UsageError
-from vrz_cli.graph.cost import SAMPLE_WEIGHTS, AnalysisGrid, DistanceBlocks, block_ranges
+from vrz_cli.graph.blocks import DistanceBlocks, block_ranges
+from vrz_cli.graph.cost import SAMPLE_WEIGHTS, AnalysisGrid
 
 logger = logging.getLogger(__name__)
 

@@ -19,7 +19,8 @@ import numpy as np
 
 from vrz_cli.errors import UsageError
 from vrz_cli.graph.clip import Clip, root_frames
-from vrz_cli.graph.cost import AnalysisGrid, DistanceBlocks, block_ranges, direct_theta, settled_minima_in
+from vrz_cli.graph.blocks import DistanceBlocks, block_ranges, settled_minima_in
+from vrz_cli.graph.cost import AnalysisGrid, direct_theta
 
 __all__ = [
     "STRATEGIES",
