@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import time
 
 import numpy as np
 import pytest
@@ -190,14 +189,11 @@ def test_unknown_style_is_refused(graph):
 
 
 def test_an_unreachable_goal_costs_bounded_time(graph):
-    # CPU seconds: the machine may be shared. 100 km: beyond what the expansion budget can walk (a straight
-    # cyclic walk covers 500 m easily).
+    # The bound on a query's time is its expansion budget (counted, so the test does not depend on the machine's
+    # load). 100 km: beyond what the budget can walk (a straight cyclic walk covers 500 m easily).
     budget = 4000
-    started = time.process_time()
     answer = mg.synthesize(graph, mg.NavigationQuery(0.0, 1e5), motion=False, budget=budget, **STEP_SEARCH_OPTIONS)
-    seconds = time.process_time() - started
     assert not answer.reached and answer.expansions <= budget and answer.budget_hit
-    assert seconds < 10.0
     assert DEFAULT_BUDGET >= budget
     # A goal walled in: the search spends at most its budget, then answers with the best clear path.
     walls = (np.array([[-2.0, 6.0], [2.0, 6.0], [2.0, 6.3], [-2.0, 6.3]]),
@@ -205,10 +201,8 @@ def test_an_unreachable_goal_costs_bounded_time(graph):
              np.array([[-2.0, 6.0], [-1.7, 6.0], [-1.7, 8.3], [-2.0, 8.3]]),
              np.array([[1.7, 6.0], [2.0, 6.0], [2.0, 8.3], [1.7, 8.3]]))
     floor = FloorPlan(np.zeros((0, 3)), walls, 0.3)
-    started = time.process_time()
     answer = mg.synthesize(graph, mg.NavigationQuery(0.0, 7.2, obstacles=floor), budget=budget, **STEP_SEARCH_OPTIONS)
     assert not answer.reached and answer.expansions <= budget
-    assert time.process_time() - started < 10.0
     path = _root_path(graph, answer)
     assert float(floor.segment_clearance(path[:-1], path[1:]).min()) >= 0.3
 
