@@ -170,6 +170,20 @@ def test_open_errors(tmp_path):
         Asset.open(empty_folder)
 
 
+def test_open_many_keeps_order_and_reports_the_first_bad_asset(tmp_path):
+    roots = [_new_asset(tmp_path, name) for name in ("alpha", "beta", "gamma", "delta")]
+    assert [asset.root_path.name for asset in Asset.open_many(roots, workers=2)] == [
+        "alpha.usda", "beta.usda", "gamma.usda", "delta.usda"]
+    # Two bad assets (never opened before, so no layer is cached): the error is the first one's in the given
+    # order, whichever thread failed first.
+    bad = [_new_asset(tmp_path, name) for name in ("epsilon", "zeta")]
+    for root in bad:
+        (root.parent / "motion.usda").write_text("#usda 1.0\n(\n")
+    with pytest.raises(BadDataError) as raised:
+        Asset.open_many([roots[0], bad[0], roots[2], bad[1]], workers=2)
+    assert "epsilon" in str(raised.value.where)
+
+
 def test_asset_output_is_deterministic(tmp_path):
     first = _new_asset(tmp_path / "a")
     second = _new_asset(tmp_path / "b")
