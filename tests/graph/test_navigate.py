@@ -76,6 +76,29 @@ def test_search_tables_speeds_come_from_the_clips(graph):
     assert 0.2 <= tables.turn_radius <= 5.0
 
 
+def test_macro_edges_hold_their_chains_samples(graph):
+    # Every macro edge of every node, one edge or a chain: its path is its edges' root paths placed one after the
+    # other, it ends at its end frame, and its circle holds every sample (the search's near-goal and obstacle tests
+    # rely on that circle).
+    tables = search_tables(graph)
+    macros = [macro for node in range(graph.node_count) for macro in tables.macros_from(node)]
+    assert macros and any(len(macro.edges) > 1 for macro in macros) and any(len(macro.edges) == 1 for macro in macros)
+    for macro in macros:
+        frame = (0.0, 0.0, 0.0)
+        pieces = []
+        for position, edge in enumerate(macro.edges):
+            times, path = tables.edge_path(edge)
+            pieces.append(mg.compose_rigid(np.array(frame), path)[0 if position == 0 else 1:])
+            frame = tuple(float(value) for value in mg.compose_rigid(np.array(frame), tables.displacement[edge]))
+        np.testing.assert_allclose(macro.path, np.concatenate(pieces), atol=1e-9)
+        np.testing.assert_allclose(macro.path[-1], macro.end, atol=1e-9)
+        np.testing.assert_allclose(macro.end, frame, atol=1e-9)
+        assert macro.times.shape == macro.sample_edge.shape == macro.sample_offset.shape == (macro.path.shape[0],)
+        assert np.all(np.diff(macro.times) >= 0.0) and macro.times[-1] == pytest.approx(macro.duration)
+        spread = np.hypot(macro.path[:, 1] - macro.centre[0], macro.path[:, 2] - macro.centre[1])
+        assert float(spread.max()) <= macro.radius + 1e-9
+
+
 # ---------------------------------------------------------------------------
 # Headings
 

@@ -62,6 +62,13 @@ class SearchTables:
         times, paths, offsets = self._edge_paths(graph)
         self.path_times, self.path_frames, self.path_offsets = times, paths, offsets
         self.displacement = paths[offsets[1:] - 1]
+        # Each edge's root path in a circle (centre (x, z) and radius, metres): a one-edge macro's, which the search
+        # tests for every child it considers; computed for all edges at once instead of per macro (every edge has
+        # at least one sample).
+        counts = np.diff(offsets)
+        centres = np.add.reduceat(paths[:, 1:], offsets[:-1], axis=0) / counts[:, None]
+        spread = np.hypot(paths[:, 1] - np.repeat(centres[:, 0], counts), paths[:, 2] - np.repeat(centres[:, 1], counts))
+        self.edge_circles = list(zip(map(tuple, centres.tolist()), np.maximum.reduceat(spread, offsets[:-1]).tolist()))
         steps = np.hypot(np.diff(paths[:, 1]), np.diff(paths[:, 2]))
         spans = np.diff(times)
         inside = np.ones(steps.size, dtype=bool)
@@ -190,37 +197,40 @@ class SearchTables:
             times, path = self.edge_path(chain[0])
             transition = self.edge_transition[chain[0]]
             cost = self.edge_costs[chain[0]]
-            centre = path[:, 1:].mean(axis=0)
-            radius = float(np.max(np.hypot(path[:, 1] - centre[0], path[:, 2] - centre[1])))
+            centre, radius = self.edge_circles[chain[0]]
             return Macro(
                 edges=chain, end_node=end_node, end=end, duration=self.edge_durations[chain[0]], quality=quality, times=times,
                 path=path, sample_edge=np.zeros(times.size, dtype=np.int64), sample_offset=times,
-                centre=(float(centre[0]), float(centre[1])), radius=radius,
+                centre=centre, radius=radius,
                 transition_starts=(0.0,) if transition else (), transition_costs=(cost,) if transition else (),
             )
-        transform = np.zeros(3)
-        elapsed = 0.0
-        times, paths, sample_edge, sample_offset = [], [], [], []
+        # The chain's samples in one gather and one transform: each edge's own samples (a later edge's first sample
+        # repeats the previous edge's last, so it is left out), moved by the chain's frame at the edge's start (the
+        # displacements composed as _chain composes them for ``end``).
+        transform, elapsed = (0.0, 0.0, 0.0), 0.0
+        indices, transforms, elapsed_at, positions = [], [], [], []
         transition_starts, transition_costs = [], []
         for position, edge_index in enumerate(chain):
-            edge_times, edge_path = self.edge_path(edge_index)
-            keep = slice(0 if position == 0 else 1, None)
-            times.append(elapsed + edge_times[keep])
-            paths.append(compose_rigid(transform, edge_path[keep]))
-            sample_edge.append(np.full(edge_times[keep].size, position))
-            sample_offset.append(edge_times[keep])
+            start, stop = int(self.path_offsets[edge_index]) + (0 if position == 0 else 1), int(self.path_offsets[edge_index + 1])
+            indices.append(np.arange(start, stop))
+            transforms.append(transform)
+            elapsed_at.append(elapsed)
+            positions.append(stop - start)
             if self.edge_transition[edge_index]:
                 transition_starts.append(elapsed)
                 transition_costs.append(self.edge_costs[edge_index])
-            transform = compose_rigid(transform, self.displacement[edge_index])
+            transform = compose_frame(transform, tuple(self.displacement[edge_index].tolist()))
             elapsed += self.edge_durations[edge_index]
-        path = np.concatenate(paths)
+        samples = np.concatenate(indices)
+        counts = np.array(positions)
+        sample_offset = self.path_times[samples]
+        path = compose_rigid(np.repeat(np.array(transforms), counts, axis=0), self.path_frames[samples])
         centre = path[:, 1:].mean(axis=0)
         radius = float(np.max(np.hypot(path[:, 1] - centre[0], path[:, 2] - centre[1])))
         return Macro(
-            edges=chain, end_node=end_node, end=(float(transform[0]), float(transform[1]), float(transform[2])),
-            duration=elapsed, quality=quality, times=np.concatenate(times), path=path,
-            sample_edge=np.concatenate(sample_edge), sample_offset=np.concatenate(sample_offset),
+            edges=chain, end_node=end_node, end=end, duration=elapsed, quality=quality,
+            times=sample_offset + np.repeat(elapsed_at, counts), path=path,
+            sample_edge=np.repeat(np.arange(len(chain)), counts), sample_offset=sample_offset,
             centre=(float(centre[0]), float(centre[1])), radius=radius,
             transition_starts=tuple(transition_starts), transition_costs=tuple(transition_costs),
         )
