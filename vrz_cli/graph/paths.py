@@ -63,12 +63,12 @@ class SearchTables:
         self.path_times, self.path_frames, self.path_offsets = times, paths, offsets
         self.displacement = paths[offsets[1:] - 1]
         # Each edge's root path in a circle (centre (x, z) and radius, metres): a one-edge macro's, which the search
-        # tests for every child it considers; computed for all edges at once instead of per macro (every edge has
-        # at least one sample).
+        # tests for every child it considers; for all edges at once (every edge has at least one sample), a few
+        # hundredths of a second on 2·10⁵ edges against about 20 µs of numpy calls per macro a query builds.
         counts = np.diff(offsets)
         centres = np.add.reduceat(paths[:, 1:], offsets[:-1], axis=0) / counts[:, None]
         spread = np.hypot(paths[:, 1] - np.repeat(centres[:, 0], counts), paths[:, 2] - np.repeat(centres[:, 1], counts))
-        self.edge_circles = list(zip(map(tuple, centres.tolist()), np.maximum.reduceat(spread, offsets[:-1]).tolist()))
+        self.edge_centres, self.edge_radii = centres.tolist(), np.maximum.reduceat(spread, offsets[:-1]).tolist()
         steps = np.hypot(np.diff(paths[:, 1]), np.diff(paths[:, 2]))
         spans = np.diff(times)
         inside = np.ones(steps.size, dtype=bool)
@@ -197,7 +197,7 @@ class SearchTables:
             times, path = self.edge_path(chain[0])
             transition = self.edge_transition[chain[0]]
             cost = self.edge_costs[chain[0]]
-            centre, radius = self.edge_circles[chain[0]]
+            centre, radius = tuple(self.edge_centres[chain[0]]), self.edge_radii[chain[0]]
             return Macro(
                 edges=chain, end_node=end_node, end=end, duration=self.edge_durations[chain[0]], quality=quality, times=times,
                 path=path, sample_edge=np.zeros(times.size, dtype=np.int64), sample_offset=times,
