@@ -38,6 +38,7 @@ transitions rougher than the clips (:func:`smooth_candidates`).
 
 from __future__ import annotations
 
+import os
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -463,7 +464,9 @@ def _screen(table: JointFrames, world: np.ndarray, top: int, source_clip: np.nda
     weight = smoothstep(offsets / window)
     changes, tolerance = np.zeros((count, joints)), np.zeros(count)
     chunk = max(1, SCREEN_SAMPLES // frames) if chunk is None else int(chunk)
-    for start in range(0, count, chunk):
+
+    def screen(start: int) -> None:
+        # One chunk of transitions into its own rows of ``changes`` and ``tolerance``.
         rows = slice(start, min(start + chunk, count))
         size = rows.stop - rows.start
         # Sample k = s · size + n: frame s of transition n, so one frame of every transition is contiguous.
@@ -525,6 +528,18 @@ def _screen(table: JointFrames, world: np.ndarray, top: int, source_clip: np.nda
         reach = np.sqrt(3.0) * np.maximum(flat.max(axis=0), -flat.min(axis=0)).astype(np.float64)
         error = ROUNDING * (deepest * reach + (50.0 * deepest + 8.0) * chain.max()) + SNAP_FRAMES * step
         tolerance[rows] = 2.0 * 4.0 * rate * error
+
+    starts = range(0, count, chunk)
+    workers = min(2, os.cpu_count() or 1, len(starts))
+    if workers > 1:
+        from concurrent.futures import ThreadPoolExecutor
+
+        # numpy releases the GIL in the chunks' array passes; the chunks write disjoint rows.
+        with ThreadPoolExecutor(max_workers=workers) as pool:
+            list(pool.map(screen, starts))
+    else:
+        for start in starts:
+            screen(start)
     return changes, tolerance
 
 
