@@ -54,7 +54,6 @@ from vrz_cli.usd.graph_prim import (
     write_graph_library,
     write_graph_prim,
 )
-from vrz_cli.retarget import RetargetOptions, retarget_motion
 from vrz_cli.usd.stage import Asset, StageSettings, motion_layer_format
 
 logger = logging.getLogger(__name__)
@@ -390,6 +389,8 @@ def build_graph(inputs: Sequence[str | os.PathLike], output: str | os.PathLike,
                                where=asset.root_path, parameters=("reference",))
         if reason:
             logger.info("%s: %s; retargeting onto %s", asset.root_path, reason, reference.name)
+            from vrz_cli.retarget import RetargetOptions, retarget_motion  # only for a library of several skeletons
+
             moved = retarget_motion(asset.root_path, reference.root_path,
                                     RetargetOptions(all_clips=True, keep_calibration_frame=options.keep_calibration_frame))
             retargeted.append(asset.name)

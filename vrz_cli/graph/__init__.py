@@ -18,50 +18,37 @@ Conventions: Y up, metres, seconds, radians, quaternions x, y, z, w (w last).
 The names below are the public API; ``from vrz_cli import graph`` gives them all.
 """
 
-from types import ModuleType as _ModuleType
+import importlib as _importlib
 
-from vrz_cli.graph.blend import TransitionMotion, blend_transition, transition_motion
-from vrz_cli.graph.build import build_motion_graph
-from vrz_cli.graph.clip import (
-    Clip,
-    clip_from_bvh,
-    compose_rigid,
-    heading_and_tilt,
-    invert_rigid,
-    moved_clip,
-    root_frames,
-    sample_clip,
-    smoothstep,
-)
-from vrz_cli.graph.blocks import transition_cost_matrix
-from vrz_cli.graph.contacts import foot_contacts, leg_length
-from vrz_cli.graph.cost import (
-    DEFAULT_BLEND_WINDOW,
-    DEFAULT_THRESHOLD,
-    SAMPLE_WEIGHTS,
-    AnalysisGrid,
-    transition_costs,
-)
-from vrz_cli.graph.evaluate import NavigationErrorGrid, navigation_error_grid, navigation_errors
-from vrz_cli.graph.features import (
-    ROLE_WEIGHTS,
-    PostureFeatures,
-    default_joint_weights,
-    joint_roles,
-    posture_distance,
-    posture_features,
-)
-from vrz_cli.graph.graph import Edge, MotionGraph, PruneReport
-from vrz_cli.graph.search import (
-    NavigationQuery,
-    PoseQuery,
-    StyleQuery,
-    Synthesis,
-    assemble_motion,
-    synthesize,
-)
-from vrz_cli.graph.strategies import DIRECTION_CLASSES, STRATEGIES, strongly_connected_components
+# The public names and the module of each, loaded on first use (as trimesh loads its heavy parts): a step that
+# needs the clips and the builder does not pay for search, evaluation and blending modules it never calls.
+_EXPORTS = {
+    "blend": ("TransitionMotion", "blend_transition", "transition_motion"),
+    "blocks": ("transition_cost_matrix",),
+    "build": ("build_motion_graph",),
+    "clip": ("Clip", "clip_from_bvh", "compose_rigid", "heading_and_tilt", "invert_rigid", "moved_clip", "root_frames",
+             "sample_clip", "smoothstep"),
+    "contacts": ("foot_contacts", "leg_length"),
+    "cost": ("DEFAULT_BLEND_WINDOW", "DEFAULT_THRESHOLD", "SAMPLE_WEIGHTS", "AnalysisGrid", "transition_costs"),
+    "evaluate": ("NavigationErrorGrid", "navigation_error_grid", "navigation_errors"),
+    "features": ("ROLE_WEIGHTS", "PostureFeatures", "default_joint_weights", "joint_roles", "posture_distance",
+                 "posture_features"),
+    "graph": ("Edge", "MotionGraph", "PruneReport"),
+    "search": ("NavigationQuery", "PoseQuery", "StyleQuery", "Synthesis", "assemble_motion", "synthesize"),
+    "strategies": ("DIRECTION_CLASSES", "STRATEGIES", "strongly_connected_components"),
+}
+_MODULE_OF = {name: module for module, names in _EXPORTS.items() for name in names}
+__all__ = sorted(_MODULE_OF)
 
-# The public names are the ones imported above: listing them again would be a
-# second copy to keep in step with the imports.
-__all__ = sorted(name for name, value in globals().items() if not name.startswith("_") and not isinstance(value, _ModuleType))
+
+def __getattr__(name: str):
+    module = _MODULE_OF.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(_importlib.import_module(f"{__name__}.{module}"), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

@@ -374,7 +374,8 @@ def build_motion_graph(
                           velocity_weight=float(velocity_weight), minimum_jump=float(minimum_jump), metric=metric)
     cycle_limit = float(threshold if cycle_threshold is None else cycle_threshold)
     epsilon_samples = int(round(epsilon * grid.rate))
-    rng = np.random.default_rng(seed)
+    # Only SR and SD draw: numpy.random (about 10 ms of import) is not loaded for S0 and SC.
+    rng = np.random.default_rng(seed) if {"SR", "SD"} & set(strategies) else None
     found: list[tuple[str, np.ndarray, np.ndarray, np.ndarray]] = []
     timings: dict[str, float] = {"grid": time.perf_counter() - started}
     candidate_stats = None
