@@ -18,7 +18,7 @@ Conventions: Y up, metres, seconds, radians, quaternions x, y, z, w (w last).
 The names below are the public API; ``from vrz_cli import graph`` gives them all.
 """
 
-import importlib as _importlib
+from vrz_cli import lazy_exports as _lazy_exports
 
 # The public names and the module of each, loaded on first use (as trimesh loads its heavy parts): a step that
 # needs the clips and the builder does not pay for search, evaluation and blending modules it never calls.
@@ -41,14 +41,4 @@ _MODULE_OF = {name: module for module, names in _EXPORTS.items() for name in nam
 __all__ = sorted(_MODULE_OF)
 
 
-def __getattr__(name: str):
-    module = _MODULE_OF.get(name)
-    if module is None:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(_importlib.import_module(f"{__name__}.{module}"), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(__all__))
+__getattr__, __dir__ = _lazy_exports(__name__, _MODULE_OF, globals())

@@ -19,6 +19,8 @@ The public API is re-exported here, so callers write
 Metres, +Y up, the humanoid faces +Z with its left side at +X.
 """
 
+from vrz_cli import lazy_exports as _lazy_exports
+
 # The names above load their module on first use (PEP 562), so importing one
 # submodule (e.g. the presets, on every import-bvh) does not pay for the others.
 _EXPORTS = {
@@ -55,19 +57,7 @@ _EXPORTS = {
 }
 
 
-def __getattr__(name: str):
-    module = _EXPORTS.get(name)
-    if module is None:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    import importlib
-
-    value = getattr(importlib.import_module(f"{__name__}.{module}"), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted({*globals(), *_EXPORTS})
+__getattr__, __dir__ = _lazy_exports(__name__, _EXPORTS, globals())
 
 
 __all__ = [
