@@ -208,21 +208,21 @@ class SearchTables:
         # repeats the previous edge's last, so it is left out), moved by the chain's frame at the edge's start (the
         # displacements composed as _chain composes them for ``end``).
         transform, elapsed = (0.0, 0.0, 0.0), 0.0
-        indices, transforms, elapsed_at, positions = [], [], [], []
+        indices, transforms, elapsed_at, lengths = [], [], [], []
         transition_starts, transition_costs = [], []
         for position, edge_index in enumerate(chain):
             start, stop = int(self.path_offsets[edge_index]) + (0 if position == 0 else 1), int(self.path_offsets[edge_index + 1])
             indices.append(np.arange(start, stop))
             transforms.append(transform)
             elapsed_at.append(elapsed)
-            positions.append(stop - start)
+            lengths.append(stop - start)
             if self.edge_transition[edge_index]:
                 transition_starts.append(elapsed)
                 transition_costs.append(self.edge_costs[edge_index])
             transform = compose_frame(transform, tuple(self.displacement[edge_index].tolist()))
             elapsed += self.edge_durations[edge_index]
         samples = np.concatenate(indices)
-        counts = np.array(positions)
+        counts = np.array(lengths)
         sample_offset = self.path_times[samples]
         path = compose_rigid(np.repeat(np.array(transforms), counts, axis=0), self.path_frames[samples])
         centre = path[:, 1:].mean(axis=0)
