@@ -385,6 +385,7 @@ def _navigate_pass(tables: SearchTables, guide: _Guide, start_node: int, start_f
     goal_x, goal_z, tolerance, heuristic_rate = leg.x, leg.z, leg.tolerance, greed * rate
     heappush, heappop, hypot, cos, sin = heapq.heappush, heapq.heappop, math.hypot, math.cos, math.sin
     macros_from = tables.macros_from
+    least_remaining, least_error = best_remaining[0], best_error[0]
     while heap and expansions < max_expansions:
         _, _, _, kind, index = heappop(heap)
         if kind == 1:
@@ -433,28 +434,27 @@ def _navigate_pass(tables: SearchTables, guide: _Guide, start_node: int, start_f
                 continue
             child_quality = quality + macro.quality
             child_duration = duration + macro.duration
+            child_index = len(states)
             states.append((index, macro, end_node, child_frame, child_quality, child_duration, child_extra, child_key))
             remaining = remaining_of(child_frame)
-            if remaining < best_remaining[0]:
-                best_remaining = (remaining, None)
-                best_remaining_index = len(states) - 1
+            if remaining < least_remaining:
+                least_remaining, best_remaining_index = remaining, child_index
             error = (hypot(child_x - goal_x, child_z - goal_z) if position_goal
                      else navigation_error(child_frame, leg, xi)[0])
-            if error < best_error[0]:
-                best_error = (error, None)
-                best_error_index = len(states) - 1
+            if error < least_error:
+                least_error, best_error_index = error, child_index
             counter += 1
             child_cost = quality_weight * child_quality + duration_weight * child_duration + child_extra
-            heappush(heap, (child_cost + heuristic_rate * remaining, -child_cost, counter, 0, len(states) - 1))
+            heappush(heap, (child_cost + heuristic_rate * remaining, -child_cost, counter, 0, child_index))
     if goal_reach is None:
         # The goal may sit in the heap already, cheaper than anything left unexpanded.
         goals = [entry for entry in heap if entry[3] == 1]
         if goals:
             goal_reach = hits[min(goals)[4]]
     if best_remaining_index is not None:
-        best_remaining = (best_remaining[0], reach_of(best_remaining_index))
+        best_remaining = (least_remaining, reach_of(best_remaining_index))
     if best_error_index is not None:
-        best_error = (best_error[0], reach_of(best_error_index))
+        best_error = (least_error, reach_of(best_error_index))
     return goal_reach, best_remaining, best_error, expansions
 
 
