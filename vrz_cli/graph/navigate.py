@@ -139,7 +139,7 @@ def met(frame, query) -> bool:
 
 
 _TAU = 2.0 * math.pi
-_atan2, _cos, _hypot, _sin, _sqrt = math.atan2, math.cos, math.hypot, math.sin, math.sqrt
+_acos, _atan2, _cos, _hypot, _sin, _sqrt = math.acos, math.atan2, math.cos, math.hypot, math.sin, math.sqrt
 
 
 def turn_and_go_length(start, x: float, z: float, radius: float) -> float:
@@ -181,47 +181,63 @@ def dubins_length(start, goal, radius: float) -> float:
     Frames are (heading rad, x m, z m) facing (sin heading, cos heading). The
     six Dubins words (LSL, RSR, LSR, RSL, RLR, LRL); at least the straight distance.
     """
+    # Module names for the math functions and comparisons for min(): this runs for every child of every heading query.
     dx, dz = goal[1] - start[1], goal[2] - start[2]
-    distance = math.hypot(dx, dz)
+    distance = _hypot(dx, dz)
     if radius <= 0.0:
         return distance
     # In (z, x) the heading is the usual counter-clockwise angle from the first axis.
     d = distance / radius
-    theta = math.atan2(dx, dz) if distance > 1e-12 else 0.0
+    theta = _atan2(dx, dz) if distance > 1e-12 else 0.0
     alpha = (start[0] - theta) % _TAU
     beta = (goal[0] - theta) % _TAU
-    sa, ca, sb, cb = math.sin(alpha), math.cos(alpha), math.sin(beta), math.cos(beta)
-    cab = math.cos(alpha - beta)
+    sa, ca, sb, cb = _sin(alpha), _cos(alpha), _sin(beta), _cos(beta)
+    cab = _cos(alpha - beta)
     best = math.inf
     squared = 2.0 + d * d - 2.0 * cab + 2.0 * d * (sa - sb)  # LSL
     if squared >= 0.0:
-        turn = math.atan2(cb - ca, d + sa - sb)
-        best = min(best, (-alpha + turn) % _TAU + math.sqrt(squared) + (beta - turn) % _TAU)
+        turn = _atan2(cb - ca, d + sa - sb)
+        length = (-alpha + turn) % _TAU + _sqrt(squared) + (beta - turn) % _TAU
+        if length < best:
+            best = length
     squared = 2.0 + d * d - 2.0 * cab + 2.0 * d * (sb - sa)  # RSR
     if squared >= 0.0:
-        turn = math.atan2(ca - cb, d - sa + sb)
-        best = min(best, (alpha - turn) % _TAU + math.sqrt(squared) + (-beta + turn) % _TAU)
+        turn = _atan2(ca - cb, d - sa + sb)
+        length = (alpha - turn) % _TAU + _sqrt(squared) + (-beta + turn) % _TAU
+        if length < best:
+            best = length
     squared = -2.0 + d * d + 2.0 * cab + 2.0 * d * (sa + sb)  # LSR
     if squared >= 0.0:
-        p = math.sqrt(squared)
-        turn = math.atan2(-ca - cb, d + sa + sb) - math.atan2(-2.0, p)
-        best = min(best, (-alpha + turn) % _TAU + p + (-beta + turn) % _TAU)
+        p = _sqrt(squared)
+        turn = _atan2(-ca - cb, d + sa + sb) - _atan2(-2.0, p)
+        length = (-alpha + turn) % _TAU + p + (-beta + turn) % _TAU
+        if length < best:
+            best = length
     squared = d * d - 2.0 + 2.0 * cab - 2.0 * d * (sa + sb)  # RSL
     if squared >= 0.0:
-        p = math.sqrt(squared)
-        turn = math.atan2(ca + cb, d - sa - sb) - math.atan2(2.0, p)
-        best = min(best, (alpha - turn) % _TAU + p + (beta - turn) % _TAU)
+        p = _sqrt(squared)
+        turn = _atan2(ca + cb, d - sa - sb) - _atan2(2.0, p)
+        length = (alpha - turn) % _TAU + p + (beta - turn) % _TAU
+        if length < best:
+            best = length
     value = (6.0 - d * d + 2.0 * cab + 2.0 * d * (sa - sb)) / 8.0  # RLR
     if abs(value) <= 1.0:
-        p = (_TAU - math.acos(value)) % _TAU
-        t = (alpha - math.atan2(ca - cb, d - sa + sb) + p / 2.0) % _TAU
-        best = min(best, t + p + (alpha - beta - t + p) % _TAU)
+        p = (_TAU - _acos(value)) % _TAU
+        t = (alpha - _atan2(ca - cb, d - sa + sb) + p / 2.0) % _TAU
+        length = t + p + (alpha - beta - t + p) % _TAU
+        if length < best:
+            best = length
     value = (6.0 - d * d + 2.0 * cab + 2.0 * d * (sb - sa)) / 8.0  # LRL
     if abs(value) <= 1.0:
-        p = (_TAU - math.acos(value)) % _TAU
-        t = (-alpha - math.atan2(ca - cb, d + sa - sb) + p / 2.0) % _TAU
-        best = min(best, t + p + (beta - alpha - t + p) % _TAU)
-    return max(distance, radius * best) if math.isfinite(best) else distance
+        p = (_TAU - _acos(value)) % _TAU
+        t = (-alpha - _atan2(ca - cb, d + sa - sb) + p / 2.0) % _TAU
+        length = t + p + (beta - alpha - t + p) % _TAU
+        if length < best:
+            best = length
+    if best == math.inf:
+        return distance
+    length = radius * best
+    return length if length > distance else distance
 
 
 class _Guide:
