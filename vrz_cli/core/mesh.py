@@ -28,7 +28,8 @@ from vrz_cli.core.uv import atlas_uvs
 
 logger = logging.getLogger(__name__)
 
-__all__ = ["BlendShapes", "MaterialData", "SkinnedMesh", "TextureData", "decimated", "with_generated_uvs"]
+__all__ = ["BlendShapes", "MaterialData", "SkinnedMesh", "TextureData", "decimated", "uv_name", "uv_set_of",
+           "with_generated_uvs"]
 
 
 @dataclass(frozen=True)
@@ -189,6 +190,17 @@ class SkinnedMesh:
         )
 
 
+def uv_name(texcoord: int) -> str:
+    """The name of UV set ``texcoord`` (0, 1, …): ``st``, ``st1``, … (USD's primvars, and our meshes' attributes)."""
+    return "st" if texcoord == 0 else f"st{texcoord}"
+
+
+def uv_set_of(name: str) -> int:
+    """The UV set a name of :func:`uv_name` stands for (0 for anything else)."""
+    digits = name[2:]
+    return int(digits) if name.startswith("st") and digits.isdigit() else 0
+
+
 # LOD decimation is skipped for meshes this small; they are kept whole.
 _MIN_LOD_TRIANGLES = 16
 # Surface samples for the Hausdorff distance of a level of detail.
@@ -217,9 +229,9 @@ def decimated(mesh: SkinnedMesh, ratio: float, max_influences: int, *, measure: 
     shapes = mesh.blend_shapes
     attributes: dict[str, np.ndarray] = {}
     if mesh.uvs is not None:
-        attributes["st"] = mesh.uvs
+        attributes[uv_name(0)] = mesh.uvs
     for set_index, values in enumerate(mesh.extra_uvs, start=1):
-        attributes[f"st{set_index}"] = values
+        attributes[uv_name(set_index)] = values
     if shapes is not None and shapes.normal_offsets is not None:
         attributes["normal_offsets"] = np.swapaxes(shapes.normal_offsets, 0, 1)
     level = build_lod(
@@ -248,8 +260,8 @@ def decimated(mesh: SkinnedMesh, ratio: float, max_influences: int, *, measure: 
         triangles=level.triangles,
         joint_indices=level.joint_indices,
         joint_weights=level.joint_weights,
-        uvs=level.attributes.get("st"),
-        extra_uvs=tuple(level.attributes[f"st{i}"] for i in range(1, len(mesh.extra_uvs) + 1)),
+        uvs=level.attributes.get(uv_name(0)),
+        extra_uvs=tuple(level.attributes[uv_name(i)] for i in range(1, len(mesh.extra_uvs) + 1)),
         blend_shapes=reduced_shapes,
         face_materials=face_materials,
     )

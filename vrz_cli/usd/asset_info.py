@@ -17,6 +17,7 @@ import os
 
 from pxr import Tf, UsdGeom, UsdSkel
 
+from vrz_cli.core.mesh import uv_name
 from vrz_cli.errors import BadDataError
 from vrz_cli.usd.schemas import ACTION_LINE, HANIM_HUMANOID_API, HANIM_SITE, MOTION_GRAPH, SPEECH, VISEME_SET_API
 from vrz_cli.usd.layer_files import printable_path, quiet_usd, tf_message
@@ -122,7 +123,7 @@ def _summary(asset: Asset) -> dict:
                 "faces": len(counts),
                 "skinned": bool(prim.HasAPI(UsdSkel.BindingAPI) and binding.GetJointIndicesPrimvar().HasAuthoredValue()),
                 "blendShapes": blend_shapes,
-                "uvs": bool(UsdGeom.PrimvarsAPI(mesh).HasPrimvar("st")),
+                "uvs": bool(UsdGeom.PrimvarsAPI(mesh).HasPrimvar(uv_name(0))),
                 "mannequin": prim.GetCustomDataByKey("vrz:mannequin"),
             }
             if prim.HasAPI(VISEME_SET_API):

@@ -28,7 +28,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from pxr import Gf, Sdf, Usd, UsdGeom, UsdSkel, Vt
 
-from vrz_cli.core.mesh import BlendShapes, SkinnedMesh
+from vrz_cli.core.mesh import BlendShapes, SkinnedMesh, uv_name
 from vrz_cli.core.precision import snap
 from vrz_cli.errors import BadDataError
 from vrz_cli.usd.skel import SKELETON_PRIM
@@ -69,7 +69,7 @@ def write_skinned_mesh(stage, mesh_path, skel_path, mesh: SkinnedMesh, *, materi
         usd_mesh.SetNormalsInterpolation(UsdGeom.Tokens.vertex)
     primvars = UsdGeom.PrimvarsAPI(usd_mesh)
     if mesh.uvs is not None:
-        st = primvars.CreatePrimvar("st", Sdf.ValueTypeNames.TexCoord2fArray, UsdGeom.Tokens.vertex)
+        st = primvars.CreatePrimvar(uv_name(0), Sdf.ValueTypeNames.TexCoord2fArray, UsdGeom.Tokens.vertex)
         st.Set(Vt.Vec2fArray.FromNumpy(np.ascontiguousarray(mesh.uvs, dtype=np.float32)))
     if mesh.display_color is not None:
         usd_mesh.CreateDisplayColorAttr(Vt.Vec3fArray([Gf.Vec3f(*mesh.display_color)]))
@@ -102,11 +102,6 @@ def write_skinned_mesh(stage, mesh_path, skel_path, mesh: SkinnedMesh, *, materi
 
         bind_materials(stage, usd_mesh, material_paths, mesh.triangles, mesh.face_materials)
     return usd_mesh
-
-
-def uv_name(texcoord: int) -> str:
-    """The primvar of texture coordinate set ``texcoord``: ``st``, ``st1``, …"""
-    return "st" if texcoord == 0 else f"st{texcoord}"
 
 
 def _triangulate(counts: np.ndarray, indices: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -151,7 +146,7 @@ def read_skinned_mesh(mesh_prim, skeleton_joint_tokens: list[str]) -> SkinnedMes
     primvars = UsdGeom.PrimvarsAPI(mesh)
     uv_sets = []
     for set_index in range(8):
-        primvar = primvars.GetPrimvar("st" if set_index == 0 else f"st{set_index}")
+        primvar = primvars.GetPrimvar(uv_name(set_index))
         values = None
         if primvar and primvar.GetInterpolation() == UsdGeom.Tokens.vertex:
             flattened = primvar.ComputeFlattened()

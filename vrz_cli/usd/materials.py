@@ -4,7 +4,7 @@ Materials live under ``/<Root>/Materials``: ``UsdUVTexture`` readers for the
 base colour (``sRGB``), metallic-roughness (roughness from G, metallic from B,
 as glTF packs them), normal (``raw``, scale 2 and bias -1), occlusion (R) and
 emissive maps; glTF factors become the textures' ``scale``. Texture
-coordinates are ``primvars:st`` (``st1`` …, :func:`vrz_cli.usd.integument.uv_name`)
+coordinates are ``primvars:st`` (``st1`` …, :func:`vrz_cli.core.mesh.uv_name`)
 with USD's origin at the **bottom left**: ``st = (u, 1 - v)`` of glTF's
 top-left UVs; ``KHR_texture_transform`` becomes a ``UsdTransform2d`` in that
 flipped space. Several materials on one mesh are ``GeomSubset`` s of the
@@ -24,9 +24,8 @@ from pathlib import Path
 import numpy as np
 from pxr import Gf, Sdf, UsdGeom, UsdShade, Vt
 
-from vrz_cli.core.mesh import MaterialData, TextureData
+from vrz_cli.core.mesh import MaterialData, TextureData, uv_name, uv_set_of
 from vrz_cli.errors import BadDataError
-from vrz_cli.usd.integument import uv_name
 
 MATERIAL_SUBSET_FAMILY = "materialBind"
 ALPHA_MODES = ("OPAQUE", "MASK", "BLEND")
@@ -260,9 +259,7 @@ def _read_texture(texture_prim) -> tuple[TextureData, tuple[float, ...], tuple[f
             source = _connected(source_shader.GetInput("in"))
             source_shader = UsdShade.Shader(source[0]) if source is not None else None
         if source_shader is not None:
-            varname = str(_input_value(source_shader, "varname", "st"))
-            digits = varname[2:]
-            texcoord = int(digits) if varname.startswith("st") and digits.isdigit() else 0
+            texcoord = uv_set_of(str(_input_value(source_shader, "varname", uv_name(0))))
     texture = TextureData(
         file=file_text, texcoord=texcoord, wrap_s=wrap_s if wrap_s in WRAP_MODES else "repeat",
         wrap_t=wrap_t if wrap_t in WRAP_MODES else "repeat", offset=offset, rotation=rotation, scale=uv_scale,
