@@ -28,7 +28,7 @@ SAMPLE_SPACING = 0.1
 """Seconds between root-path samples of clip edges."""
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, slots=True)
 class Macro:
     """A chain of edges from a branching node to the next, with its root path in the chain's start frame."""
 
