@@ -87,6 +87,16 @@ def test_candidate_search_finds_the_exact_transitions(grid):
     assert transition_recall(fast[:2], exact[:2]) >= 0.99
 
 
+def test_the_search_does_not_depend_on_its_workers(grid):
+    # Two workers are forked processes here; the parts come back in share order, so the result is one process's.
+    kwargs = dict(epsilon=EPSILON, slide_weight=1.0, tile=64)
+    alone = candidate_search(grid, mg.DEFAULT_THRESHOLD, workers=1, **kwargs)
+    shared = candidate_search(grid, mg.DEFAULT_THRESHOLD, workers=2, **kwargs)
+    assert alone[0].size > 20
+    for ours, theirs in zip(shared[:3], alone[:3]):
+        assert np.array_equal(ours, theirs)
+
+
 @pytest.mark.parametrize("fast_acos", [False, True])
 def test_the_chord_bound_keeps_every_theta_below_the_limit(grid, fast_acos):
     limit = mg.DEFAULT_THRESHOLD
