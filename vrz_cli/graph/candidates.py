@@ -68,6 +68,7 @@ import numpy as np
 from vrz_cli.errors import UsageError
 from vrz_cli.graph.blocks import DistanceBlocks, block_ranges
 from vrz_cli.graph.cost import SAMPLE_WEIGHTS, AnalysisGrid
+from vrz_cli.graph.parallel import shared_map
 
 logger = logging.getLogger(__name__)
 
@@ -323,45 +324,14 @@ def coarse_tiles(grid: AnalysisGrid, threshold: float, *, tile: int = DEFAULT_TI
                                                        candidate_pairs=int(directed.size), total_pairs=tiles * tiles)
 
 
-_FORKED_WORK: tuple | None = None
-"""``(work, shares)`` of the sharing in progress: forked worker processes inherit it, so only a share's index
-and its result cross between processes (``work`` may be a closure over the grid, which is never pickled)."""
-
-
-def _forked_share(index: int) -> list:
-    work, shares = _FORKED_WORK
-    return work(shares[index])
-
-
 def _shared(work, jobs: list, workers: int) -> list:
-    """``work`` over interleaved shares of ``jobs`` on ``workers`` processes, the parts concatenated in share order.
-
-    Forked processes where the platform forks (the grid is inherited, copy
-    on write), threads elsewhere. The block engine spends a good part of its
-    time in Python between numpy calls (about 0.9 ms of a tile pair's 4–5 ms),
-    so two threads contend for the GIL:
-    on bandai1 the fine tiles took 4.25 s on two threads (7.6 s CPU) and 3.47 s
-    in two processes (6.8 s CPU), 6.17 s in one. The workers only run numpy
-    (no USD, no logging). The result does not depend on where the shares ran.
-    """
+    """``work`` over interleaved shares of ``jobs`` on ``workers`` workers (:func:`vrz_cli.graph.parallel.shared_map`),
+    the parts concatenated in share order."""
     count = max(1, int(workers))
     if count == 1 or len(jobs) < 2 * count:
         return work(jobs)
-    import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
-
-    global _FORKED_WORK
     shares = [jobs[index::count] for index in range(count)]
-    # A daemonic process (a pool's worker) may not start processes of its own.
-    if "fork" in multiprocessing.get_all_start_methods() and not multiprocessing.current_process().daemon:
-        _FORKED_WORK = (work, shares)
-        try:
-            with ProcessPoolExecutor(max_workers=count, mp_context=multiprocessing.get_context("fork")) as pool:
-                return [item for part in pool.map(_forked_share, range(count)) for item in part]
-        finally:
-            _FORKED_WORK = None
-    with ThreadPoolExecutor(max_workers=count) as pool:
-        return [item for part in pool.map(work, shares) for item in part]
+    return [item for part in shared_map(work, shares, count) for item in part]
 
 
 def candidate_search(grid: AnalysisGrid, threshold: float, *, epsilon: int, slide_weight: float, tile: int = DEFAULT_TILE,

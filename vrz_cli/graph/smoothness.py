@@ -50,6 +50,7 @@ from vrz_cli.core.skeleton import forward_kinematics
 from vrz_cli.graph.blend import transition_motion
 from vrz_cli.graph.clip import Clip, JointFrames, apply_rigid_to_root, blend_offsets, rotate_xz, sample_clip, smoothstep
 from vrz_cli.graph.graph import MotionGraph
+from vrz_cli.graph.parallel import shared_map
 
 __all__ = ["TransitionSmoothness", "measured_joints", "plain_blend_speed_changes", "smooth_candidates", "source_speed_bounds",
            "speed_changes", "transition_smoothness", "within_source_bounds"]
@@ -465,8 +466,8 @@ def _screen(table: JointFrames, world: np.ndarray, top: int, source_clip: np.nda
     changes, tolerance = np.zeros((count, joints)), np.zeros(count)
     chunk = max(1, SCREEN_SAMPLES // frames) if chunk is None else int(chunk)
 
-    def screen(start: int) -> None:
-        # One chunk of transitions into its own rows of ``changes`` and ``tolerance``.
+    def screen(start: int) -> tuple[np.ndarray, np.ndarray]:
+        # One chunk of transitions: its rows of ``changes`` and ``tolerance``.
         rows = slice(start, min(start + chunk, count))
         size = rows.stop - rows.start
         # Sample k = s · size + n: frame s of transition n, so one frame of every transition is contiguous.
@@ -523,23 +524,17 @@ def _screen(table: JointFrames, world: np.ndarray, top: int, source_clip: np.nda
         positions[:, :, posed] = out.reshape(3, joints, -1, size)
         jerk = positions[:, :, 2:] - 2.0 * positions[:, :, 1:-1] + positions[:, :, :-2]
         peak = (jerk[0] * jerk[0] + jerk[1] * jerk[1] + jerk[2] * jerk[2]).max(axis=1)
-        changes[rows] = (np.sqrt(peak) * np.float32(rate)).T
         flat = positions.reshape(-1, size)
         reach = np.sqrt(3.0) * np.maximum(flat.max(axis=0), -flat.min(axis=0)).astype(np.float64)
         error = ROUNDING * (deepest * reach + (50.0 * deepest + 8.0) * chain.max()) + SNAP_FRAMES * step
-        tolerance[rows] = 2.0 * 4.0 * rate * error
+        return (np.sqrt(peak) * np.float32(rate)).T, 2.0 * 4.0 * rate * error
 
     starts = range(0, count, chunk)
-    workers = min(2, os.cpu_count() or 1, len(starts))
-    if workers > 1:
-        from concurrent.futures import ThreadPoolExecutor
-
-        # numpy releases the GIL in the chunks' array passes; the chunks write disjoint rows.
-        with ThreadPoolExecutor(max_workers=workers) as pool:
-            list(pool.map(screen, starts))
-    else:
-        for start in starts:
-            screen(start)
+    # On threads: numpy releases the GIL in the chunks' array passes, and the screen is too short to pay for forking.
+    parts = shared_map(screen, starts, min(2, os.cpu_count() or 1), processes=False)
+    for start, (chunk_changes, chunk_tolerance) in zip(starts, parts):
+        changes[start:start + chunk_changes.shape[0]] = chunk_changes
+        tolerance[start:start + chunk_changes.shape[0]] = chunk_tolerance
     return changes, tolerance
 
 

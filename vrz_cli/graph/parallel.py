@@ -1,0 +1,55 @@
+"""Work shared among a few local workers: forked processes or threads.
+
+The motion-graph steps share numpy work over their chunks (the candidate
+search's tiles, the smoothness screen's transitions). The candidate search
+spends a good part of its time in Python between numpy calls, so threads
+contend for the GIL: on bandai1 its fine tiles took 4.25 s on two threads
+(7.6 s CPU) and 3.47 s in two forked processes (6.8 s CPU), 6.17 s in one.
+A forked worker inherits the work and its data (copy on write); only an
+item's index and its result cross between processes, so the work may be a
+closure over large arrays. The workers only run numpy: no USD, no logging.
+Forking costs a few hundredths of a second, so short work (the smoothness
+screen: 0.48-0.61 s on threads, 0.64 s in processes) stays on threads.
+Results come back in the order of the items, whoever ran them.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+from collections.abc import Callable, Sequence
+from typing import Any
+
+__all__ = ["shared_map"]
+
+_WORK: tuple[Callable[[Any], Any], Sequence[Any]] | None = None
+"""``(work, items)`` of the map in progress, inherited by the forked workers."""
+
+
+def _run(index: int):
+    work, items = _WORK
+    return work(items[index])
+
+
+def shared_map(work: Callable[[Any], Any], items: Sequence[Any], workers: int, *, processes: bool = True) -> list:
+    """``[work(item) for item in items]`` on up to ``workers`` forked processes with ``processes``, else threads.
+
+    Threads too where the platform cannot fork, or in a daemonic process
+    (which may not start processes of its own); in this process for one
+    worker or one item.
+    """
+    global _WORK
+    items = list(items)
+    count = min(max(1, int(workers)), len(items))
+    if count < 2:
+        return [work(item) for item in items]
+    from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
+
+    if processes and "fork" in multiprocessing.get_all_start_methods() and not multiprocessing.current_process().daemon:
+        _WORK = (work, items)
+        try:
+            with ProcessPoolExecutor(max_workers=count, mp_context=multiprocessing.get_context("fork")) as pool:
+                return list(pool.map(_run, range(len(items))))
+        finally:
+            _WORK = None
+    with ThreadPoolExecutor(max_workers=count) as pool:
+        return list(pool.map(work, items))
