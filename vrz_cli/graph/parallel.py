@@ -8,6 +8,10 @@ contend for the GIL: on bandai1 its fine tiles took 4.25 s on two threads
 A forked worker inherits the work and its data (copy on write); only an
 item's index and its result cross between processes, so the work may be a
 closure over large arrays. The workers only run numpy: no USD, no logging.
+They are forked on Linux only (elsewhere forking a process that has started
+system frameworks' threads is not safe), and the kernel kills each worker
+when the command dies (``PR_SET_PDEATHSIG``): a killed command leaves no
+worker computing on, nor holding the output lock its descriptors share.
 Forking costs a few hundredths of a second, so short work (the smoothness
 screen: 0.48-0.61 s on threads, 0.64 s in processes) stays on threads.
 Results come back in the order of the items, whoever ran them.
@@ -16,6 +20,9 @@ Results come back in the order of the items, whoever ran them.
 from __future__ import annotations
 
 import multiprocessing
+import os
+import signal
+import sys
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -23,6 +30,15 @@ __all__ = ["shared_map"]
 
 _WORK: tuple[Callable[[Any], Any], Sequence[Any]] | None = None
 """``(work, items)`` of the map in progress, inherited by the forked workers."""
+
+
+def _follow_parent(parent: int) -> None:
+    """A worker's initializer: die with the process that forked it (Linux ``prctl(PR_SET_PDEATHSIG, SIGKILL)``)."""
+    import ctypes
+
+    ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL, 0, 0, 0)  # 1: PR_SET_PDEATHSIG
+    if os.getppid() != parent:
+        os._exit(1)  # the command died before the request took effect
 
 
 def _run(index: int):
@@ -33,9 +49,8 @@ def _run(index: int):
 def shared_map(work: Callable[[Any], Any], items: Sequence[Any], workers: int, *, processes: bool = True) -> list:
     """``[work(item) for item in items]`` on up to ``workers`` forked processes with ``processes``, else threads.
 
-    Threads too where the platform cannot fork, or in a daemonic process
-    (which may not start processes of its own); in this process for one
-    worker or one item.
+    Threads too off Linux, or in a daemonic process (which may not start
+    processes of its own); in this process for one worker or one item.
     """
     global _WORK
     items = list(items)
@@ -44,10 +59,11 @@ def shared_map(work: Callable[[Any], Any], items: Sequence[Any], workers: int, *
         return [work(item) for item in items]
     from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 
-    if processes and "fork" in multiprocessing.get_all_start_methods() and not multiprocessing.current_process().daemon:
+    if processes and sys.platform.startswith("linux") and not multiprocessing.current_process().daemon:
         _WORK = (work, items)
         try:
-            with ProcessPoolExecutor(max_workers=count, mp_context=multiprocessing.get_context("fork")) as pool:
+            with ProcessPoolExecutor(max_workers=count, mp_context=multiprocessing.get_context("fork"),
+                                     initializer=_follow_parent, initargs=(os.getpid(),)) as pool:
                 return list(pool.map(_run, range(len(items))))
         finally:
             _WORK = None
