@@ -51,7 +51,8 @@ from vrz_cli.core import quat
 from vrz_cli.core.muscle_deform import (DEFORMATION_MODES, DegenerateMuscleError, check_lines, default_stiffness,
                                         deformation_transforms, mesh_volume, rest_orientations, spring_forces,
                                         volume_preserving_scales)
-from vrz_cli.core.muscle_mesh import MuscleMesh, belly_radius, boundary_edges, muscle_mesh, vertex_normals
+from vrz_cli.core.muscle_mesh import MuscleMesh, belly_radius, boundary_edges, muscle_mesh
+from vrz_cli.core.triangles import vertex_normals
 from vrz_cli.core.muscle_path import MusclePathError, Musculature, coordinates_from_transforms, endpoints, path_geometry
 from vrz_cli.core.skeleton import forward_kinematics, trs_matrices
 from vrz_cli.errors import BadDataError, UsageError, VrzError

@@ -36,6 +36,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from vrz_cli.core.triangles import signed_volume
+
 # --------------------------------------------------------------------------- landmarks (head coordinates)
 
 MOUTH_LATITUDE = -0.40
@@ -447,28 +449,6 @@ def _materials(points, triangles, part, theta, phi, side, eye_pieces, offsets) -
         slots[mine & (facing > np.cos(0.62))] = 6
         slots[mine & (facing > np.cos(0.28))] = 7
     return slots
-
-
-def triangle_areas(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
-    corners = points[triangles]
-    return 0.5 * np.linalg.norm(np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]), axis=1)
-
-
-def vertex_normals(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
-    """Area-weighted unit vertex normals of a triangle mesh."""
-    corners = points[triangles]
-    face_normals = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
-    flat = triangles.reshape(-1)
-    repeated = np.repeat(face_normals, 3, axis=0)
-    normals = np.stack([np.bincount(flat, weights=repeated[:, axis], minlength=len(points)) for axis in range(3)], axis=1)
-    lengths = np.linalg.norm(normals, axis=1, keepdims=True)
-    return normals / np.where(lengths > 0, lengths, 1.0)
-
-
-def signed_volume(points: np.ndarray, triangles: np.ndarray) -> float:
-    """Volume enclosed by a closed mesh; positive when triangles wind outwards."""
-    corners = points[triangles]
-    return float(np.einsum("ij,ij->i", corners[:, 0], np.cross(corners[:, 1], corners[:, 2])).sum() / 6.0)
 
 
 def jaw_displacement(points: np.ndarray, weight: np.ndarray) -> np.ndarray:

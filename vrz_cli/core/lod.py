@@ -37,6 +37,7 @@ import numpy as np
 
 from vrz_cli.errors import BadDataError, UsageError
 from vrz_cli.core.skinning import normalize_influences
+from vrz_cli.core.triangles import triangle_areas
 
 logger = logging.getLogger(__name__)
 
@@ -565,8 +566,7 @@ def build_lod(
 
 
 def _sample_surface(points: np.ndarray, triangles: np.ndarray, count: int, generator: np.random.Generator) -> np.ndarray:
-    corners = points[triangles]
-    areas = 0.5 * np.linalg.norm(np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]), axis=1)
+    areas = triangle_areas(points, triangles)
     total = areas.sum()
     if total <= 0.0:
         return points[np.unique(triangles)]
@@ -575,7 +575,7 @@ def _sample_surface(points: np.ndarray, triangles: np.ndarray, count: int, gener
     u, v = generator.random(count), generator.random(count)
     fold = u + v > 1.0
     u, v = np.where(fold, 1.0 - u, u), np.where(fold, 1.0 - v, v)
-    picked = corners[chosen]
+    picked = points[triangles[chosen]]
     return picked[:, 0] + u[:, None] * (picked[:, 1] - picked[:, 0]) + v[:, None] * (picked[:, 2] - picked[:, 0])
 
 

@@ -45,7 +45,8 @@ import numpy as np
 
 from vrz_cli.core import quat
 from vrz_cli.core.mannequin_bones import Bones, bone_layout, bone_radii, placement_roots, ring_frames, skeleton_size
-from vrz_cli.core.mannequin_capsules import capsule_geometry, compact, non_degenerate, vertex_normals
+from vrz_cli.core.mannequin_capsules import capsule_geometry, compact, non_degenerate
+from vrz_cli.core.triangles import vertex_normals
 from vrz_cli.core.mesh import SkinnedMesh
 from vrz_cli.core.skeleton import Skeleton, forward_kinematics
 from vrz_cli.core.uv import pack_charts, split_corners

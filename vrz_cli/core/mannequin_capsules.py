@@ -15,6 +15,7 @@ import logging
 import numpy as np
 
 from vrz_cli.core.mannequin_bones import Bones
+from vrz_cli.core.triangles import triangle_areas
 
 _LOG = logging.getLogger(__name__)
 
@@ -288,14 +289,9 @@ def _capsule_template(ring_count: int, segments: int, cap_rings: int) -> tuple[n
     return template, part, profile, columns
 
 
-def _triangle_areas(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
-    corners = points[triangles]
-    return 0.5 * np.linalg.norm(np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]), axis=1)
-
-
 def non_degenerate(points: np.ndarray, triangles: np.ndarray, size: float) -> np.ndarray:
     """(T,) mask of the triangles to keep: all but those of (near) zero area, e.g. a strip folded flat by a 180° turn."""
-    keep = _triangle_areas(points, triangles) > _MIN_AREA * size * size
+    keep = triangle_areas(points, triangles) > _MIN_AREA * size * size
     if not np.all(keep):
         _LOG.debug("dropped %d degenerate mannequin triangles", int((~keep).sum()))
     return keep
@@ -313,16 +309,3 @@ def compact(
     used[triangles.reshape(-1)] = True
     new_index = np.cumsum(used) - 1
     return points[used], vertex_bone[used], vertex_axial[used], normals[used], new_index[triangles]
-
-
-def vertex_normals(points: np.ndarray, triangles: np.ndarray, fallback: np.ndarray) -> np.ndarray:
-    """Area-weighted vertex normals; analytic capsule normals where they cancel out."""
-    corners = points[triangles]
-    face_normals = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
-    flat_index = triangles.reshape(-1)
-    repeated = np.repeat(face_normals, 3, axis=0)
-    summed = np.stack([np.bincount(flat_index, weights=repeated[:, axis], minlength=len(points)) for axis in range(3)], axis=1)
-    lengths = np.linalg.norm(summed, axis=1, keepdims=True)
-    fallback = fallback / np.linalg.norm(fallback, axis=1, keepdims=True)
-    tiny = lengths[:, 0] <= 1e-12 * max(float(lengths.max(initial=0.0)), 1e-300)
-    return np.where(tiny[:, None], fallback, summed / np.where(lengths > 0.0, lengths, 1.0))

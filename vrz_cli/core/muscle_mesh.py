@@ -24,6 +24,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from vrz_cli.core.triangles import vertex_normals
+
 MESH_SHAPES = ("fusiform", "fan", "ellipsoid")
 
 SPECIFIC_TENSION = 60e4
@@ -80,17 +82,6 @@ def _tube(z: np.ndarray, half_width: np.ndarray, half_height: np.ndarray, segmen
     top = np.stack((np.full(segments, end), last, (rings - 1) * segments + (first + 1) % segments), -1)
     triangles = np.concatenate((sides, bottom, top)).astype(np.int64)
     return MuscleMesh(points, triangles, vertex_normals(points, triangles))
-
-
-def vertex_normals(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
-    """(P, 3) unit area-weighted vertex normals of a triangle mesh."""
-    p0, p1, p2 = (points[triangles[:, k]] for k in range(3))
-    face = np.cross(p1 - p0, p2 - p0)
-    normals = np.zeros_like(points)
-    for k in range(3):
-        np.add.at(normals, triangles[:, k], face)
-    lengths = np.linalg.norm(normals, axis=1, keepdims=True)
-    return normals / np.where(lengths > 0, lengths, 1.0)
 
 
 def muscle_mesh(shape: str, length: float, radius: float, *, width_height_ratio: float = 1.0,

@@ -41,8 +41,8 @@ from types import MappingProxyType
 import numpy as np
 
 from vrz_cli.core import head as head_geometry
-from vrz_cli.core.head import signed_volume, vertex_normals
 from vrz_cli.core.head_placement import HeadFrame, find_head_joint, head_bone, head_frame
+from vrz_cli.core.triangles import signed_volume, vertex_normals
 from vrz_cli.core.mesh import BlendShapes, MaterialData, SkinnedMesh
 from vrz_cli.errors import UsageError
 
