@@ -20,7 +20,7 @@ import numpy as np
 from vrz_cli.core import quat
 from vrz_cli.core.tracking import (INVALID, UNSTABLE, VALID, Calibration, TrackerOptions, TrackingResult, TrackingRig,
                                    _initial_output)
-from vrz_cli.core.tracking_state import SETTLED_ANGLE, SETTLED_SPEED, JointState, joint_step
+from vrz_cli.core.tracking_state import SETTLED_ANGLE, SETTLED_SPEED, JointState, conj, joint_step, mul
 from vrz_cli.errors import UsageError
 
 __all__ = ["track"]
@@ -33,25 +33,12 @@ _DAMP_RUN = 64          # longest piece of a damped run evaluated at once
 # The batch engine stores quaternions component-major, (4, F): each component a contiguous row, which makes
 # the Hamilton products several times faster than on the strided (F, 4) layout.
 def _cmul(a, b):
-    ax, ay, az, aw = a
-    bx, by, bz, bw = b
-    return np.array((aw * bx + ax * bw + ay * bz - az * by, aw * by - ax * bz + ay * bw + az * bx,
-                     aw * bz + ax * by - ay * bx + az * bw, aw * bw - ax * bx - ay * by - az * bz))
+    """:func:`vrz_cli.core.tracking_state.mul` of component-major quaternions (4, …), as one array."""
+    return np.array(mul(a, b))
 
 
 def _cconj(a):
-    return np.array((-a[0], -a[1], -a[2], a[3]))
-
-
-def _cangle(a, b):
-    """Rotation angle between component-major unit quaternions, as ``_angle`` of :mod:`vrz_cli.core.tracking_state`."""
-    ax, ay, az, aw = a
-    bx, by, bz, bw = b
-    x = aw * bx - ax * bw - ay * bz + az * by
-    y = aw * by + ax * bz - ay * bw - az * bx
-    z = aw * bz - ax * by + ay * bx - az * bw
-    w = aw * bw + ax * bx + ay * by + az * bz
-    return 2.0 * np.arctan2(np.sqrt(x * x + y * y + z * z), np.abs(w))
+    return np.array(conj(a))
 
 
 def _cwithin(a, b, limit):

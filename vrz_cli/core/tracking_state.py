@@ -41,13 +41,7 @@ def conj(a):
 
 def _angle(a, b):
     """Rotation angle between unit quaternions, as :func:`vrz_cli.core.tracking.rotation_angle`."""
-    ax, ay, az, aw = a
-    bx, by, bz, bw = b
-    # conj(a) · b
-    x = aw * bx - ax * bw - ay * bz + az * by
-    y = aw * by + ax * bz - ay * bw - az * bx
-    z = aw * bz - ax * by + ay * bx - az * bw
-    w = aw * bw + ax * bx + ay * by + az * bz
+    x, y, z, w = mul(conj(a), b)
     return 2.0 * math.atan2(math.sqrt(x * x + y * y + z * z), abs(w))
 
 
