@@ -29,17 +29,28 @@ def identity(shape: tuple[int, ...] = ()) -> np.ndarray:
     return result
 
 
+def multiply_components(a, b) -> tuple:
+    """Hamilton product ``a * b`` of quaternions given as their components ``(x, y, z, w)``, returned the same way.
+
+    Each component is a float or an array (broadcasting): the scalar state
+    machine of the tracker, the component-major (4, …) layouts of its batch
+    engine and of the graph's float32 screen, and :func:`multiply` all use it.
+    """
+    ax, ay, az, aw = a
+    bx, by, bz, bw = b
+    return (aw * bx + ax * bw + ay * bz - az * by, aw * by - ax * bz + ay * bw + az * bx,
+            aw * bz + ax * by - ay * bx + az * bw, aw * bw - ax * bx - ay * by - az * bz)
+
+
 def multiply(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Hamilton product ``a * b`` (rotation ``b`` first, then ``a``)."""
     a = np.asarray(a, dtype=np.float64)
     b = np.asarray(b, dtype=np.float64)
-    ax, ay, az, aw = a[..., 0], a[..., 1], a[..., 2], a[..., 3]
-    bx, by, bz, bw = b[..., 0], b[..., 1], b[..., 2], b[..., 3]
     result = np.empty(np.broadcast_shapes(a.shape, b.shape))
-    result[..., 0] = aw * bx + ax * bw + ay * bz - az * by
-    result[..., 1] = aw * by - ax * bz + ay * bw + az * bx
-    result[..., 2] = aw * bz + ax * by - ay * bx + az * bw
-    result[..., 3] = aw * bw - ax * bx - ay * by - az * bz
+    components = multiply_components((a[..., 0], a[..., 1], a[..., 2], a[..., 3]),
+                                     (b[..., 0], b[..., 1], b[..., 2], b[..., 3]))
+    for index, component in enumerate(components):
+        result[..., index] = component
     return result
 
 

@@ -19,6 +19,8 @@ import math
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
+from vrz_cli.core.quat import multiply_components
+
 if TYPE_CHECKING:
     from vrz_cli.core.tracking import TrackerOptions
 
@@ -28,11 +30,7 @@ _SNAP_ANGLE = math.radians(0.5)   # a damped-mode discontinuity below this is ta
 
 
 # -- scalar quaternion helpers (tuples x, y, z, w): the live engine's and the event loop's arithmetic ------------
-def mul(a, b):
-    ax, ay, az, aw = a
-    bx, by, bz, bw = b
-    return (aw * bx + ax * bw + ay * bz - az * by, aw * by - ax * bz + ay * bw + az * bx,
-            aw * bz + ax * by - ay * bx + az * bw, aw * bw - ax * bx - ay * by - az * bz)
+mul = multiply_components
 
 
 def conj(a):

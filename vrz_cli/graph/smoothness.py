@@ -350,15 +350,13 @@ def plain_blend_speed_changes(clips: Sequence[Clip], source_clip: np.ndarray, so
 
 
 # The float32 screen. Components lead (structure of arrays: (4, J, samples) quaternions x y z w, (3, J, samples)
-# vectors), so every operation runs over contiguous samples. Its own quaternion arithmetic in float32 (the
-# core's is float64 only); nothing but the screen uses it, and a transition it cannot settle is measured exactly.
+# vectors), so every operation runs over contiguous samples. Products by quat.multiply_components; rotation and
+# slerp of its own in float32 (the core's cast to float64), which nothing but the screen uses; a transition it
+# cannot settle is measured exactly.
 
 def _multiply32(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Hamilton product ``a * b`` of (4, …) float32 quaternions (x, y, z, w leading), as :func:`vrz_cli.core.quat.multiply`."""
-    ax, ay, az, aw = a
-    bx, by, bz, bw = b
-    return np.stack((aw * bx + ax * bw + ay * bz - az * by, aw * by - ax * bz + ay * bw + az * bx,
-                     aw * bz + ax * by - ay * bx + az * bw, aw * bw - ax * bx - ay * by - az * bz))
+    """Hamilton product ``a * b`` of (4, …) float32 quaternions (x, y, z, w leading)."""
+    return np.stack(quat.multiply_components(a, b))
 
 
 def _rotate32(q: np.ndarray, vector: np.ndarray) -> np.ndarray:
