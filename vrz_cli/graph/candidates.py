@@ -68,7 +68,7 @@ import numpy as np
 from vrz_cli.errors import UsageError
 from vrz_cli.graph.blocks import DistanceBlocks, block_ranges
 from vrz_cli.graph.cost import SAMPLE_WEIGHTS, AnalysisGrid
-from vrz_cli.graph.parallel import shared_map
+from vrz_cli.graph.parallel import shared_jobs
 
 logger = logging.getLogger(__name__)
 
@@ -315,23 +315,13 @@ def coarse_tiles(grid: AnalysisGrid, threshold: float, *, tile: int = DEFAULT_TI
     ranges = block_ranges(coarse.size, _COARSE_BLOCK)
     jobs = [(first, second) for first in range(len(ranges)) for second in range(first, len(ranges))]
     limit = float(threshold) + float(margin)
-    found = _shared(lambda share: _coarse_hits(grid, coarse, stride, ranges, share, limit, tile), jobs, workers)
+    found = shared_jobs(lambda share: _coarse_hits(grid, coarse, stride, ranges, share, limit, tile), jobs, workers)
     found.append(_unsampled_clip_tiles(grid, stride, tile))
     directed = np.unique(np.concatenate(found))
     rows, columns = directed // tiles, directed % tiles
     keys = np.unique(np.minimum(rows, columns) * tiles + np.maximum(rows, columns))
     return keys // tiles, keys % tiles, CandidateStats(tiles=tiles, tile_pairs=int(keys.size),
                                                        candidate_pairs=int(directed.size), total_pairs=tiles * tiles)
-
-
-def _shared(work, jobs: list, workers: int) -> list:
-    """``work`` over interleaved shares of ``jobs`` on ``workers`` workers (:func:`vrz_cli.graph.parallel.shared_map`),
-    the parts concatenated in share order."""
-    count = max(1, int(workers))
-    if count == 1 or len(jobs) < 2 * count:
-        return work(jobs)
-    shares = [jobs[index::count] for index in range(count)]
-    return [item for part in shared_map(work, shares, count) for item in part]
 
 
 def candidate_search(grid: AnalysisGrid, threshold: float, *, epsilon: int, slide_weight: float, tile: int = DEFAULT_TILE,
@@ -367,7 +357,7 @@ def candidate_search(grid: AnalysisGrid, threshold: float, *, epsilon: int, slid
         from vrz_cli.graph.strategies import tile_minima
 
         # Interleaved shares keep the load balanced.
-        found = _shared(lambda share: tile_minima(grid, ranges, share, **common), jobs, workers)
+        found = shared_jobs(lambda share: tile_minima(grid, ranges, share, **common), jobs, workers)
     rows, columns, theta = collect_minima(found)
     return rows, columns, theta, stats
 

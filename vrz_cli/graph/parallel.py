@@ -26,7 +26,7 @@ import sys
 from collections.abc import Callable, Sequence
 from typing import Any
 
-__all__ = ["shared_map"]
+__all__ = ["shared_jobs", "shared_map"]
 
 _WORK: tuple[Callable[[Any], Any], Sequence[Any]] | None = None
 """``(work, items)`` of the map in progress, inherited by the forked workers."""
@@ -69,3 +69,14 @@ def shared_map(work: Callable[[Any], Any], items: Sequence[Any], workers: int, *
             _WORK = None
     with ThreadPoolExecutor(max_workers=count) as pool:
         return list(pool.map(work, items))
+
+
+def shared_jobs(work: Callable[[Sequence[Any]], list], jobs: Sequence[Any], workers: int) -> list:
+    """``work`` over interleaved shares of ``jobs`` on ``workers`` forked processes (:func:`shared_map`), its lists
+    of parts concatenated in share order, so the result does not depend on ``workers``; in this process for one
+    worker or fewer than two jobs each. Interleaving keeps the shares' loads alike."""
+    count = max(1, int(workers))
+    if count == 1 or len(jobs) < 2 * count:
+        return work(jobs)
+    shares = [jobs[index::count] for index in range(count)]
+    return [item for part in shared_map(work, shares, count) for item in part]

@@ -21,6 +21,7 @@ from vrz_cli.errors import UsageError
 from vrz_cli.graph.clip import Clip, root_frames
 from vrz_cli.graph.blocks import DistanceBlocks, block_ranges, settled_minima_in
 from vrz_cli.graph.cost import AnalysisGrid, direct_theta
+from vrz_cli.graph.parallel import shared_jobs
 
 __all__ = [
     "STRATEGIES",
@@ -94,25 +95,12 @@ def complete_search(grid: AnalysisGrid, threshold: float, *, epsilon: int, slide
 
     The reference of the candidate search (:func:`vrz_cli.graph.candidates.candidate_search`), which is S0's default.
     """
-    engine_count = max(1, int(workers))
     ranges = block_ranges(grid.size, block)
     jobs = [(first, second) for first in range(len(ranges)) for second in range(first, len(ranges))]
     common = dict(threshold=threshold, epsilon=epsilon, slide_weight=slide_weight, block=block)
-    if engine_count == 1 or len(jobs) < 2 * engine_count:
-        found = tile_minima(grid, ranges, jobs, **common)
-    else:
-        from concurrent.futures import ThreadPoolExecutor
-
-        # The shared tables are built once, before the threads read them.
-        grid.float32_tables, grid.sample_contacts  # noqa: B018
-
-        # numpy releases the GIL inside matmul and ufunc loops, so threads
-        # share the blocks; interleaved job lists keep the load balanced and
-        # the concatenation order (hence the result) fixed.
-        shares = [jobs[index::engine_count] for index in range(engine_count)]
-        with ThreadPoolExecutor(max_workers=engine_count) as pool:
-            found = [item for part in pool.map(lambda share: tile_minima(grid, ranges, share, **common), shares)
-                     for item in part]
+    # The shared tables are built once, before the workers read them.
+    grid.float32_tables, grid.sample_contacts  # noqa: B018
+    found = shared_jobs(lambda share: tile_minima(grid, ranges, share, **common), jobs, workers)
     return collect_minima(found)
 
 
