@@ -205,17 +205,15 @@ class DistanceBlocks:
          mirrored_wanted) = self._layout(i0, i1, j0, j1, halo)
         # Contiguous windows of this block's shape, so the kept samples are flat indices.
         window = np.full((size_rows, size_columns), np.inf, dtype=np.float32)
-        box = None
-        if r1 > r0 and c1 > c0:
-            velocity = np.full((size_rows, size_columns), np.inf, dtype=np.float32)
-            self._velocity(r0, r1, c0, c1, velocity[r0 - row_start:r1 - row_start, c0 - column_start:c1 - column_start])
-            box = self._needed_box(velocity, a0, a1, b0, b1, limit, mirrored_wanted, row_start, column_start)
-        if box is None:
+        if r1 <= r0 or c1 <= c0:
             return self._theta_views((window,) * 3, a0, a1, b0, b1, half, mirrored_wanted)
-        r0, r1, c0, c1 = box
+        # No box from the root term alone here: on bandai1 it leaves 93 % of the
+        # window on average, and finding it cost more than the chords it saves.
         rows, columns = r1 - r0, c1 - c0
         row_offset, column_offset = r0 - row_start, c0 - column_start
         local = (slice(row_offset, row_offset + rows), slice(column_offset, column_offset + columns))
+        velocity = self.velocity_window[:rows, :columns]
+        self._velocity(r0, r1, c0, c1, velocity)
         joint_count = len(self.weights)
         products = self.product_buffer[:joint_count * rows * columns].reshape(joint_count, rows, columns)
         np.matmul(self.left[:, r0:r1], self.right[:, :, c0:c1], out=products)
@@ -229,7 +227,7 @@ class DistanceBlocks:
         np.sqrt(chords, out=chords)
         summed = self.sum_buffer[:rows * columns]
         np.einsum("k,km->m", self.chord_weights, chords.reshape(joint_count, -1), out=summed)
-        np.add(summed.reshape(rows, columns), velocity[local], out=window[local])
+        np.add(summed.reshape(rows, columns), velocity, out=window[local])
         needed = np.zeros((size_rows, size_columns), dtype=bool)
         self._mark_needed(needed, window, a0, a1, b0, b1, half, mirrored_wanted, limit + _CHORD_SLACK)
         # The bound is +inf outside the box, so every marked sample lies in it.
@@ -237,15 +235,15 @@ class DistanceBlocks:
         window.fill(np.inf)
         if kept.size:
             kept_rows, kept_columns = np.divmod(kept, size_columns)
-            values = np.take(products.reshape(joint_count, -1), (kept_rows - row_offset) * columns + kept_columns - column_offset,
-                             axis=1)
+            kept_local = (kept_rows - row_offset) * columns + kept_columns - column_offset
+            values = np.take(products.reshape(joint_count, -1), kept_local, axis=1)
             np.minimum(values, np.float32(1.0), out=values)
             if self.fast_acos:
                 fast_arccos(values, np.empty_like(values), np.empty_like(values))
             else:
                 np.arccos(values, out=values)
             joints = np.einsum("k,km->m", self.weights, values)
-            joints += velocity.ravel()[kept]
+            joints += velocity.ravel()[kept_local]
             window.ravel()[kept] = joints
         return self._theta_views((window,) * 3, a0, a1, b0, b1, half, mirrored_wanted)
 
