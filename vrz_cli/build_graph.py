@@ -282,19 +282,22 @@ def _reference(reference: str | None, assets: Sequence[Asset], infos: Sequence[S
     return assets[index], infos[index], index
 
 
-def _placing(reference: SkeletonInfo, clips: Sequence[Sequence[tuple[str, object, object]]], infos: Sequence[SkeletonInfo]):
-    """The joints of the reference skeleton that place the body (:func:`vrz_cli.core.motion.placing_joints`) over every clip of its topology."""
+def _placing(reference: SkeletonInfo, clips: Sequence[Sequence[tuple[str, object, object]]], infos: Sequence[SkeletonInfo],
+             size: float):
+    """The joints of the reference skeleton (of height ``size`` m) that place the body
+    (:func:`vrz_cli.core.motion.placing_joints`) over every clip of its topology."""
     skeleton = reference.skeleton
     tracks = [translations for asset_clips_, info in zip(clips, infos)
               if np.array_equal(info.skeleton.parents, skeleton.parents) for _, translations, _ in asset_clips_]
-    return motion.placing_joints(skeleton.parents, feet=reference.feet, tracks=tracks, size=skeleton.height())
+    return motion.placing_joints(skeleton.parents, feet=reference.feet, tracks=tracks, size=size)
 
 
-def _mismatch(reference: SkeletonInfo, other: SkeletonInfo, placing) -> str | None:
-    """Why ``other``'s skeleton differs from the reference's, or None (:func:`vrz_cli.core.motion.skeleton_mismatch`)."""
+def _mismatch(reference: SkeletonInfo, other: SkeletonInfo, placing, size: float) -> str | None:
+    """Why ``other``'s skeleton differs from the reference's (of height ``size`` m), or None
+    (:func:`vrz_cli.core.motion.skeleton_mismatch`)."""
     a, b = reference.skeleton, other.skeleton
     return motion.skeleton_mismatch(a.joint_names, a.parents, a.rest_translations, b.joint_names, b.parents,
-                                    b.rest_translations, size=a.height(), placing=placing)
+                                    b.rest_translations, size=size, placing=placing)
 
 def _with_mirrors(converted, tags, reference: SkeletonInfo, placing):
     """``converted`` clips and their ``tags`` followed by the mirror image of each (:mod:`vrz_cli.core.mirror`).
@@ -377,12 +380,14 @@ def build_graph(inputs: Sequence[str | os.PathLike], output: str | os.PathLike,
     read = [asset_clips(asset, info) for asset, info in zip(assets, infos)]
     reference, reference_info, reference_index = _reference(options.reference, assets, infos, read)
     check_graph_output(output, options.force, [*roots, reference.root_path])
-    placing = _placing(reference_info, read, infos)
+    # The reference's height, once: its rest pose's forward kinematics is a millisecond, for each of hundreds of assets.
+    reference_size = reference_info.skeleton.height()
+    placing = _placing(reference_info, read, infos, reference_size)
     rate = reference.time_codes_per_second
     converted: list[tuple[str, str, object, object, int]] = []
     retargeted: list[str] = []
     for index, (asset, info, clips_of_asset) in enumerate(zip(assets, infos, read)):
-        reason = None if index == reference_index else _mismatch(reference_info, info, placing)
+        reason = None if index == reference_index else _mismatch(reference_info, info, placing, reference_size)
         if reason and options.reference is None:
             raise BadDataError(f"clips have different skeletons ({asset.name} against {reference.name}: {reason}); "
                                f"give reference (a clip or asset) to retarget every clip onto its skeleton",

@@ -192,6 +192,9 @@ def make_continuous(q: np.ndarray, axis: int = 0) -> np.ndarray:
     if moved.shape[0] < 2:
         return q.copy()
     dots = np.sum(moved[1:] * moved[:-1], axis=-1)
+    if not (dots < 0.0).any():
+        # Already continuous (most reads of stored clips): the same values, without the sign products.
+        return q.copy()
     flips = np.where(dots < 0.0, -1.0, 1.0)
     signs = np.concatenate((np.ones((1, *flips.shape[1:])), np.cumprod(flips, axis=0)), axis=0)
     return np.moveaxis(moved * signs[..., None], 0, axis)
