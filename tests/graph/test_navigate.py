@@ -120,6 +120,27 @@ def test_heading_goals_on_a_grid_are_met_within_tolerance(graph):
     assert float(np.median(errors)) <= 8.0
 
 
+def test_a_missed_pose_goal_is_searched_again_with_wider_bins(graph, monkeypatch):
+    from vrz_cli.graph import navigate
+
+    widths = []
+    search_pass = navigate._navigate_pass
+
+    def spy(*args, **kwargs):
+        widths.append(kwargs["nodes_per_cell"])
+        return search_pass(*args, **kwargs)
+
+    monkeypatch.setattr(navigate, "_navigate_pass", spy)
+    narrow, wide = STEP_SEARCH_OPTIONS["nodes_per_cell"], STEP_SEARCH_OPTIONS["pose_nodes_per_cell"]
+    assert wide > narrow
+    # Out of reach, so every pass misses: the pose goal's second pass has the wider bins, a position goal never does.
+    mg.synthesize(graph, mg.NavigationQuery(0.0, 1e5, heading=0.0), motion=False, budget=4000, **STEP_SEARCH_OPTIONS)
+    assert widths[:2] == [narrow, wide] and set(widths[1:]) == {wide}
+    widths.clear()
+    mg.synthesize(graph, mg.NavigationQuery(0.0, 1e5), motion=False, budget=4000, **STEP_SEARCH_OPTIONS)
+    assert widths and set(widths) == {narrow}
+
+
 def test_heading_goal_holds_on_the_assembled_motion(graph):
     query = mg.NavigationQuery(3.0, 3.0, heading=math.pi / 2, tolerance=0.3, heading_tolerance=math.radians(15.0))
     answer = mg.synthesize(graph, query, **STEP_SEARCH_OPTIONS)

@@ -48,12 +48,17 @@ __all__ = [
     "assemble_motion",
 ]
 
-STEP_SEARCH_OPTIONS = {"nodes_per_cell": 4}
+STEP_SEARCH_OPTIONS = {"nodes_per_cell": 4, "pose_nodes_per_cell": 32}
 """Search settings of the ``synth`` and ``graph-eval`` steps on stored graphs.
 
 Four nodes per (cell, heading) bin instead of the default two: nodes of a
 dense graph lie a few centimetres apart, and with two the start bin fills
-before the search has left it.
+before the search has left it. A goal with a heading gets 32: a pose is met
+by few of the ways into a bin (the phase and speed of the step matter, not
+only where and which way), and on the 60 Bandai walks at θ four per bin
+met 77 of the 100 grid poses within the budget, 32 met 99 with fewer
+expansions (median 3,007 against 6,152; docs/benchmarks.md). The sparse
+CMU graphs never fill a bin, so their answers are the same.
 """
 
 DEFAULT_BUDGET = 24000
@@ -114,6 +119,7 @@ def synthesize(
     greed: float = 2.0,
     cell: float = 0.5,
     nodes_per_cell: int = 2,
+    pose_nodes_per_cell: int | None = None,
     max_expansions: int = 3000,
     max_passes: int = 8,
     budget: int = DEFAULT_BUDGET,
@@ -126,8 +132,10 @@ def synthesize(
 
     ``xi`` weighs position against heading in Ξ_Δ; ``quality_weight`` (per
     unit Θ) and ``duration_weight`` (per second) weigh the path cost;
-    ``greed`` ≥ 1 inflates the heuristic; ``cell`` metres is the state grid;
-    ``max_expansions`` bounds one pass, ``max_passes`` the unfolding and
+    ``greed`` ≥ 1 inflates the heuristic; ``cell`` metres is the state grid,
+    whose (cell, 15° heading) bins each admit ``nodes_per_cell`` distinct
+    nodes (``pose_nodes_per_cell`` for a goal with a heading; default the
+    same); ``max_expansions`` bounds one pass, ``max_passes`` the unfolding and
     ``budget`` the expansions of a navigation leg or style segment in all. With
     ``motion=False`` only the path and the errors are computed (the end frame
     then comes from the edges' root paths instead of the blended motion).
@@ -136,10 +144,12 @@ def synthesize(
         raise UsageError(f"start_node {start_node!r} is not a node of the graph (0…{graph.node_count - 1})")
     if not 0.0 <= xi <= 1.0:
         raise UsageError(f"xi must lie in [0, 1], got {xi!r}")
-    if greed < 1.0 or cell <= 0.0 or nodes_per_cell < 1 or max_expansions < 1 or max_passes < 1:
+    pose_nodes_per_cell = nodes_per_cell if pose_nodes_per_cell is None else pose_nodes_per_cell
+    if greed < 1.0 or cell <= 0.0 or min(nodes_per_cell, pose_nodes_per_cell) < 1 or max_expansions < 1 or max_passes < 1:
         raise UsageError(
-            f"need greed >= 1, cell > 0, nodes_per_cell >= 1, max_expansions >= 1, max_passes >= 1; "
-            f"got {greed!r}, {cell!r}, {nodes_per_cell!r}, {max_expansions!r}, {max_passes!r}")
+            f"need greed >= 1, cell > 0, nodes_per_cell >= 1, pose_nodes_per_cell >= 1, max_expansions >= 1, "
+            f"max_passes >= 1; got {greed!r}, {cell!r}, {nodes_per_cell!r}, {pose_nodes_per_cell!r}, {max_expansions!r}, "
+            f"{max_passes!r}")
     start_node = int(start_node)
     tables = search_tables(graph)
     rate = graph.frames_per_second if frames_per_second is None else float(frames_per_second)
@@ -155,6 +165,7 @@ def synthesize(
         outcome = navigate(
             tables, start_node, start_world, query, xi=xi, quality_weight=quality_weight,
             duration_weight=duration_weight, greed=greed, cell=cell, nodes_per_cell=nodes_per_cell,
+            pose_nodes_per_cell=pose_nodes_per_cell,
             max_expansions=max_expansions, max_passes=max_passes, budget=budget, style_mask=mask)
         path, stop_time, predicted = outcome.edges, outcome.stop_time, outcome.frame
         passes, expansions, budget_hit = outcome.passes, outcome.expansions, outcome.budget_hit
