@@ -475,10 +475,11 @@ def _navigate_pass(tables: SearchTables, guide: _Guide, start_node: int, start_f
 
 
 def _navigate_leg(tables, guide, start: _Reach, leg: _Leg, *, xi, quality_weight, duration_weight, greed, cell,
-                  nodes_per_cell, stalled_nodes_per_cell, max_expansions, max_passes, budget):
+                  nodes_per_cell, retry_nodes_per_cell, max_expansions, max_passes, budget):
     """Passes of A* with unfolding for one leg. Returns (goal reach or None, best node reach, best-Ξ_Δ reach, passes, expansions).
 
-    A pose goal whose pass stalls is searched again with ``stalled_nodes_per_cell`` nodes per bin (see below).
+    A pose goal missed in its first pass, and a position goal whose unfolding stalls, are searched again with
+    ``retry_nodes_per_cell`` nodes per bin (see below).
     """
     prefix = start
     best_error = (navigation_error(start.frame, leg, xi)[0], start)
@@ -497,22 +498,27 @@ def _navigate_leg(tables, guide, start: _Reach, leg: _Leg, *, xi, quality_weight
             best_error = least_error
         if goal is not None:
             return goal, best_remaining[1], best_error[1], passes, spent
-        if leg.heading is not None and nodes_per_cell < stalled_nodes_per_cell and spent < budget:
+        if leg.heading is not None and nodes_per_cell < retry_nodes_per_cell and spent < budget:
             # A pose goal missed in its first pass: search the same start again with wider bins before unfolding.
             # A pose is met by few of the ways into a bin (the step's phase and speed matter, not only where and
             # which way), and unfolding commits to a path that may leave it out of reach. On the Bandai walks at
             # θ this raised the grid poses met from 77 to 99 of 100; a dense graph that meets its poses in the
             # first pass keeps its speed.
-            nodes_per_cell = stalled_nodes_per_cell
+            nodes_per_cell = retry_nodes_per_cell
             continue
         if closest[0] < best_remaining[0] - 1e-3:
             best_remaining = closest
         elif leg.heading is not None and expansions >= size and spent < budget:
             # A pose goal stalled with the pass cut short: search the same start again, twice as far (within the
             # budget). Unfolding towards the least Dubins estimate often lands beside the pose facing elsewhere;
-            # on the Bandai walks at θ this raised the pose goals met from 48 to 70 of 100. Position goals stop
-            # here instead: they rarely stall, and a goal too far away would always spend the whole budget.
+            # on the Bandai walks at θ this raised the pose goals met from 48 to 70 of 100.
             pass_size = 2 * size
+            continue
+        elif leg.heading is None and nodes_per_cell < retry_nodes_per_cell and spent < budget:
+            # A position goal stalled: one more pass from the same start with the wider bins (the one goal of the
+            # Bandai walks' grid left unmet is met so). Only once: a goal out of reach would otherwise always
+            # spend the whole budget.
+            nodes_per_cell = retry_nodes_per_cell
             continue
         else:
             break
@@ -523,13 +529,13 @@ def _navigate_leg(tables, guide, start: _Reach, leg: _Leg, *, xi, quality_weight
 
 def navigate(tables: SearchTables, start_node: int, start_frame, query: NavigationQuery, *, xi, quality_weight,
              duration_weight, greed, cell, nodes_per_cell, max_expansions, max_passes, budget,
-             style_mask: np.ndarray | None, pose_nodes_per_cell: int | None = None) -> NavigationOutcome:
+             style_mask: np.ndarray | None, retry_nodes_per_cell: int | None = None) -> NavigationOutcome:
     """Answer a navigation query from ``start_node`` placed at root frame ``start_frame`` (module docstring).
 
     ``budget`` bounds the expansions of each leg; ``style_mask`` (E,) bool marks
-    the style's edges (None: no style). A leg with a goal heading whose pass
-    stalls is searched again with ``pose_nodes_per_cell`` nodes per bin
-    (default ``nodes_per_cell``).
+    the style's edges (None: no style). A leg with a goal heading missed in
+    its first pass, and one without whose unfolding stalls, is searched again
+    with ``retry_nodes_per_cell`` nodes per bin (default ``nodes_per_cell``).
     """
     if query.via_tolerance is None or np.ndim(query.via_tolerance) == 0:
         via_tolerances = [query.tolerance if query.via_tolerance is None else float(query.via_tolerance)] * len(query.via)
@@ -543,7 +549,7 @@ def navigate(tables: SearchTables, start_node: int, start_frame, query: Navigati
     legs = [_Leg(float(x), float(z), None, tolerance, 0.0, True) for (x, z), tolerance in zip(query.via, via_tolerances)]
     legs.append(_Leg(float(query.x), float(query.z), query.heading, float(query.tolerance), float(query.heading_tolerance), False))
     reach = _Reach((), None, tuple(float(value) for value in start_frame), 0.0, 0.0, int(start_node))
-    pose_nodes = nodes_per_cell if pose_nodes_per_cell is None else int(pose_nodes_per_cell)
+    retry_nodes = nodes_per_cell if retry_nodes_per_cell is None else int(retry_nodes_per_cell)
     outcomes: list[LegOutcome] = []
     passes = expansions = 0
     budget_hit = False
@@ -551,7 +557,7 @@ def navigate(tables: SearchTables, start_node: int, start_frame, query: Navigati
         guide = _Guide(tables, leg, style_mask, query.off_style_weight, query.obstacles)
         goal, closest, least_error, leg_passes, spent = _navigate_leg(
             tables, guide, reach, leg, xi=xi, quality_weight=quality_weight, duration_weight=duration_weight, greed=greed,
-            cell=cell, nodes_per_cell=nodes_per_cell, stalled_nodes_per_cell=pose_nodes,
+            cell=cell, nodes_per_cell=nodes_per_cell, retry_nodes_per_cell=retry_nodes,
             max_expansions=max_expansions, max_passes=max_passes, budget=budget)
         passes += leg_passes
         expansions += spent

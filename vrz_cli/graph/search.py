@@ -48,17 +48,18 @@ __all__ = [
     "assemble_motion",
 ]
 
-STEP_SEARCH_OPTIONS = {"nodes_per_cell": 4, "pose_nodes_per_cell": 32}
+STEP_SEARCH_OPTIONS = {"nodes_per_cell": 4, "retry_nodes_per_cell": 32}
 """Search settings of the ``synth`` and ``graph-eval`` steps on stored graphs.
 
 Four nodes per (cell, heading) bin instead of the default two: nodes of a
 dense graph lie a few centimetres apart, and with two the start bin fills
-before the search has left it. A goal with a heading gets 32: a pose is met
-by few of the ways into a bin (the phase and speed of the step matter, not
-only where and which way), and on the 60 Bandai walks at θ four per bin
-met 77 of the 100 grid poses within the budget, 32 met 99 with fewer
-expansions (median 3,007 against 6,152; docs/benchmarks.md). The sparse
-CMU graphs never fill a bin, so their answers are the same.
+before the search has left it. A goal missed in the first pass (with a
+heading) or whose unfolding stalls (without) is searched again with 32: a
+pose is met by few of the ways into a bin (the phase and speed of the step
+matter, not only where and which way). On the 60 Bandai walks at θ that
+met 97 of the 100 grid poses instead of 77, and the one position goal of
+the 81 left unmet; answers found without the retry are unchanged
+(docs/benchmarks.md).
 """
 
 DEFAULT_BUDGET = 24000
@@ -119,7 +120,7 @@ def synthesize(
     greed: float = 2.0,
     cell: float = 0.5,
     nodes_per_cell: int = 2,
-    pose_nodes_per_cell: int | None = None,
+    retry_nodes_per_cell: int | None = None,
     max_expansions: int = 3000,
     max_passes: int = 8,
     budget: int = DEFAULT_BUDGET,
@@ -134,8 +135,9 @@ def synthesize(
     unit Θ) and ``duration_weight`` (per second) weigh the path cost;
     ``greed`` ≥ 1 inflates the heuristic; ``cell`` metres is the state grid,
     whose (cell, 15° heading) bins each admit ``nodes_per_cell`` distinct
-    nodes (``pose_nodes_per_cell`` for a goal with a heading; default the
-    same); ``max_expansions`` bounds one pass, ``max_passes`` the unfolding and
+    nodes (``retry_nodes_per_cell`` when a goal is searched again after a
+    miss, :func:`vrz_cli.graph.navigate.navigate`; default the same);
+    ``max_expansions`` bounds one pass, ``max_passes`` the unfolding and
     ``budget`` the expansions of a navigation leg or style segment in all. With
     ``motion=False`` only the path and the errors are computed (the end frame
     then comes from the edges' root paths instead of the blended motion).
@@ -144,11 +146,11 @@ def synthesize(
         raise UsageError(f"start_node {start_node!r} is not a node of the graph (0…{graph.node_count - 1})")
     if not 0.0 <= xi <= 1.0:
         raise UsageError(f"xi must lie in [0, 1], got {xi!r}")
-    pose_nodes_per_cell = nodes_per_cell if pose_nodes_per_cell is None else pose_nodes_per_cell
-    if greed < 1.0 or cell <= 0.0 or min(nodes_per_cell, pose_nodes_per_cell) < 1 or max_expansions < 1 or max_passes < 1:
+    retry_nodes_per_cell = nodes_per_cell if retry_nodes_per_cell is None else retry_nodes_per_cell
+    if greed < 1.0 or cell <= 0.0 or min(nodes_per_cell, retry_nodes_per_cell) < 1 or max_expansions < 1 or max_passes < 1:
         raise UsageError(
-            f"need greed >= 1, cell > 0, nodes_per_cell >= 1, pose_nodes_per_cell >= 1, max_expansions >= 1, "
-            f"max_passes >= 1; got {greed!r}, {cell!r}, {nodes_per_cell!r}, {pose_nodes_per_cell!r}, {max_expansions!r}, "
+            f"need greed >= 1, cell > 0, nodes_per_cell >= 1, retry_nodes_per_cell >= 1, max_expansions >= 1, "
+            f"max_passes >= 1; got {greed!r}, {cell!r}, {nodes_per_cell!r}, {retry_nodes_per_cell!r}, {max_expansions!r}, "
             f"{max_passes!r}")
     start_node = int(start_node)
     tables = search_tables(graph)
@@ -165,7 +167,7 @@ def synthesize(
         outcome = navigate(
             tables, start_node, start_world, query, xi=xi, quality_weight=quality_weight,
             duration_weight=duration_weight, greed=greed, cell=cell, nodes_per_cell=nodes_per_cell,
-            pose_nodes_per_cell=pose_nodes_per_cell,
+            retry_nodes_per_cell=retry_nodes_per_cell,
             max_expansions=max_expansions, max_passes=max_passes, budget=budget, style_mask=mask)
         path, stop_time, predicted = outcome.edges, outcome.stop_time, outcome.frame
         passes, expansions, budget_hit = outcome.passes, outcome.expansions, outcome.budget_hit
