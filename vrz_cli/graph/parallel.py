@@ -71,12 +71,21 @@ def shared_map(work: Callable[[Any], Any], items: Sequence[Any], workers: int, *
         return list(pool.map(work, items))
 
 
+_SHARES_PER_WORKER = 8
+"""Shares per worker in :func:`shared_jobs`: a worker takes the next share when it is done, so the last ones even
+out the loads (with one share each, bandai1's two halves of the candidate search differed by 3-15 %)."""
+
+
 def shared_jobs(work: Callable[[Sequence[Any]], list], jobs: Sequence[Any], workers: int) -> list:
     """``work`` over interleaved shares of ``jobs`` on ``workers`` forked processes (:func:`shared_map`), its lists
-    of parts concatenated in share order, so the result does not depend on ``workers``; in this process for one
-    worker or fewer than two jobs each. Interleaving keeps the shares' loads alike."""
+    of parts concatenated in share order; in this process for one worker or fewer than two jobs each.
+
+    Each share interleaves the jobs (neighbouring jobs cost alike), and there are :data:`_SHARES_PER_WORKER`
+    per worker. The parts' order depends on ``workers``; callers collect them order-free.
+    """
     count = max(1, int(workers))
     if count == 1 or len(jobs) < 2 * count:
         return work(jobs)
-    shares = [jobs[index::count] for index in range(count)]
+    share_count = min(len(jobs), _SHARES_PER_WORKER * count)
+    shares = [jobs[index::share_count] for index in range(share_count)]
     return [item for part in shared_map(work, shares, count) for item in part]
