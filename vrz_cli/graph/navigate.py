@@ -502,7 +502,7 @@ def _navigate_leg(tables, guide, start: _Reach, leg: _Leg, *, xi, quality_weight
             # A pose goal missed in its first pass: search the same start again with wider bins before unfolding.
             # A pose is met by few of the ways into a bin (the step's phase and speed matter, not only where and
             # which way), and unfolding commits to a path that may leave it out of reach. On the Bandai walks at
-            # θ this raised the grid poses met from 77 to 99 of 100; a dense graph that meets its poses in the
+            # θ this raised the grid poses met from 77 to 97 of 100; a dense graph that meets its poses in the
             # first pass keeps its speed.
             nodes_per_cell = retry_nodes_per_cell
             continue
