@@ -246,10 +246,23 @@ def coarse_stride(grid: AnalysisGrid) -> int | None:
     return next((stride for stride in (4, 3, 2) if grid.half % stride == 0), None)
 
 
+def _tile_members(low: np.ndarray, high: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The fine tiles some of these coarse samples stand for, and which sample stands for which: ``(tiles (T,),
+    members (T, S) float32 0/1)``, sample ``s`` standing for tiles ``low[s]`` and ``high[s]``."""
+    present = np.unique(np.concatenate((low, high)))
+    members = (low[None, :] == present[:, None]) | (high[None, :] == present[:, None])
+    return present, members.astype(np.float32)
+
+
 def _coarse_hits(grid: AnalysisGrid, coarse: _StridedGrid, stride: int, ranges, jobs, limit: float, tile: int) -> list:
     """Directed fine tile pairs (``row tile · tiles + column tile``) near the valid coarse pairs below ``limit``, per part."""
     engine = DistanceBlocks(coarse, ranges[0][1] - ranges[0][0], 0, fast_acos=True, chord_bound=True)
     tiles = (grid.size + tile - 1) // tile
+    # A coarse sample stands for the fine samples within ±stride: the tiles of the fine samples stride before and
+    # after it (the one it lies in among them).
+    fine = np.arange(coarse.size) * stride
+    low = np.clip(fine - stride, 0, grid.size - 1) // tile
+    high = np.clip(fine + stride, 0, grid.size - 1) // tile
     found = []
     for first, second in jobs:
         i0, i1 = ranges[first]
@@ -258,16 +271,19 @@ def _coarse_hits(grid: AnalysisGrid, coarse: _StridedGrid, stride: int, ranges, 
         for values, row0, column0 in ((theta, i0, j0), (mirrored, j0, i0)):
             if values is None:
                 continue
-            rows, columns = np.divmod(np.flatnonzero(values < limit), values.shape[1])
-            rows, columns = (rows + row0) * stride, (columns + column0) * stride
-            keep = grid.valid_pairs(rows, columns)
-            rows, columns = rows[keep], columns[keep]
-            # A coarse sample stands for the fine samples within ±stride: every tile they touch.
-            for row_step in (-stride, stride):
-                for column_step in (-stride, stride):
-                    row_tiles = np.clip(rows + row_step, 0, grid.size - 1) // tile
-                    column_tiles = np.clip(columns + column_step, 0, grid.size - 1) // tile
-                    found.append(np.unique(row_tiles * tiles + column_tiles))
+            values = np.ascontiguousarray(values)
+            rows = np.arange(row0, row0 + values.shape[0])
+            columns = np.arange(column0, column0 + values.shape[1])
+            grid.mask_invalid(values, rows * stride, columns * stride)
+            hits = values < limit
+            if not hits.any():
+                continue
+            # The tile pairs the hits stand for, by two small products instead of four shifted copies of every hit:
+            # (row tiles × rows) · hits · (columns × column tiles) counts the hits behind each tile pair.
+            row_tiles, row_members = _tile_members(low[rows], high[rows])
+            column_tiles, column_members = _tile_members(low[columns], high[columns])
+            touched_rows, touched_columns = np.nonzero(row_members @ hits.astype(np.float32) @ column_members.T)
+            found.append(row_tiles[touched_rows] * tiles + column_tiles[touched_columns])
     return found
 
 
