@@ -12,7 +12,7 @@ length of ``--minutes`` takes a prefix of its clips, topped up with retimed
 copies past its length (:func:`bench_motion_graph.library_of`, as the
 motion-graph benchmark). Every measurement runs in a fresh process, so its
 peak RSS is its own: the grid, the candidate search (default settings, 2
-threads) and, up to ``--exact-up-to`` minutes, the exact search on the same
+workers, forked processes) and, up to ``--exact-up-to`` minutes, the exact search on the same
 grid; recall is the share of the exact transitions the candidate search
 finds. ``--command`` also times the whole ``vrz build-graph BATCH --strategy
 S0 --cycle`` as a user runs it (wall, CPU, peak RSS of the child). The load
@@ -53,6 +53,8 @@ def _measure(library: Path, minutes: float, exact: bool, reference: Path | None)
            "search": "exact" if exact else "candidates"}
     epsilon = round(0.075 * grid.rate)
     wall, cpu = time.perf_counter(), time.process_time()
+    # The search's forked workers are children: their CPU counts once they have been joined.
+    children = resource.getrusage(resource.RUSAGE_CHILDREN)
     if exact:
         found = complete_search(grid, DEFAULT_THRESHOLD, epsilon=epsilon, slide_weight=1.0, workers=2)
     else:
@@ -60,6 +62,9 @@ def _measure(library: Path, minutes: float, exact: bool, reference: Path | None)
         row["tile_pairs"], row["all_tile_pairs"] = stats.tile_pairs, stats.tiles * (stats.tiles + 1) // 2
     row["search_s"] = time.perf_counter() - wall
     row["search_cpu_s"] = time.process_time() - cpu
+    joined = resource.getrusage(resource.RUSAGE_CHILDREN)
+    row["workers_cpu_s"] = (joined.ru_utime + joined.ru_stime) - (children.ru_utime + children.ru_stime)
+    row["workers_peak_rss_mb"] = joined.ru_maxrss / 1024.0
     row["transitions"] = found[0].size
     row["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     row["load_average"] = os.getloadavg()[0]
