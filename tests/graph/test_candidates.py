@@ -15,6 +15,7 @@ from vrz_cli.graph.candidates import (
     _StridedGrid,
     candidate_search,
     candidate_tiles,
+    DEFAULT_COARSE_MARGIN,
     coarse_stride,
     coarse_tiles,
     frame_features,
@@ -143,6 +144,32 @@ def test_coarse_tiles_keep_the_tiles_of_the_transitions(grid):
     assert np.mean([pair in kept for pair in tiles_of]) >= 0.99
     # A margin so low that no coarse Θ is below it keeps nothing.
     assert coarse_tiles(grid, mg.DEFAULT_THRESHOLD, tile=32, margin=-mg.DEFAULT_THRESHOLD)[2].tile_pairs == 0
+
+
+def test_coarse_tiles_are_the_tiles_of_the_coarse_hits(walks, grid):
+    """The definition, from the full Θ matrix: every tile pair holding a fine sample a stride before or after a
+    valid coarse pair below θ + margin (a hair either side of the limit, for the float32 engine's rounding).
+    16-sample tiles, so that a stride often crosses into the next tile."""
+    tile, stride, margin = 16, coarse_stride(grid), DEFAULT_COARSE_MARGIN
+    firsts, seconds, stats = coarse_tiles(grid, mg.DEFAULT_THRESHOLD, tile=tile, margin=margin)
+    found = set(zip(firsts.tolist(), seconds.tolist()))
+    theta, _ = mg.transition_cost_matrix(walks)
+    coarse = np.where(np.isnan(theta), np.inf, theta)[::stride, ::stride]
+
+    def tile_pairs(limit: float) -> set:
+        rows, columns = np.nonzero(coarse < limit)
+        rows, columns = rows * stride, columns * stride
+        pairs = set()
+        for row_step in (-stride, stride):
+            for column_step in (-stride, stride):
+                row_tiles = np.clip(rows + row_step, 0, grid.size - 1) // tile
+                column_tiles = np.clip(columns + column_step, 0, grid.size - 1) // tile
+                pairs |= set(zip(np.minimum(row_tiles, column_tiles).tolist(), np.maximum(row_tiles, column_tiles).tolist()))
+        return pairs
+
+    low, high = tile_pairs(mg.DEFAULT_THRESHOLD + margin - 1e-4), tile_pairs(mg.DEFAULT_THRESHOLD + margin + 1e-4)
+    assert 0 < len(low) < stats.tiles * (stats.tiles + 1) // 2
+    assert low <= found <= high
 
 
 @pytest.mark.parametrize("threshold", [0.2, 0.3])
