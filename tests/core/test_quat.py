@@ -76,6 +76,17 @@ def test_make_continuous_removes_sign_flips():
     assert np.allclose(np.abs(np.sum(fixed * smooth, axis=-1)), 1.0)
 
 
+def test_make_continuous_of_continuous_samples_is_a_copy_of_them():
+    rng = np.random.default_rng(4)
+    smooth = quat.make_continuous(quat.normalize(rng.normal(size=(50, 3, 4))))
+    smooth[7, 1] = -0.0 * smooth[7, 1]  # signed zeros survive too
+    again = quat.make_continuous(smooth)
+    assert again is not smooth and np.array_equal(again, smooth)
+    assert np.array_equal(np.signbit(again), np.signbit(smooth))
+    again[0] = 0.0
+    assert not np.array_equal(again, smooth), "a new array, not a view of the input"
+
+
 def test_slerp_endpoints_and_midpoint():
     a = quat.from_axis_angle(np.array([0, 1.0, 0]), 0.2)
     b = quat.from_axis_angle(np.array([0, 1.0, 0]), 1.4)
