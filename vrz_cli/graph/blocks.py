@@ -212,7 +212,7 @@ class DistanceBlocks:
         rows, columns = r1 - r0, c1 - c0
         row_offset, column_offset = r0 - row_start, c0 - column_start
         local = (slice(row_offset, row_offset + rows), slice(column_offset, column_offset + columns))
-        velocity = self.velocity_window[:rows, :columns]
+        velocity = self.velocity_window.reshape(-1)[:rows * columns].reshape(rows, columns)  # contiguous: flat indices below
         self._velocity(r0, r1, c0, c1, velocity)
         joint_count = len(self.weights)
         products = self.product_buffer[:joint_count * rows * columns].reshape(joint_count, rows, columns)
