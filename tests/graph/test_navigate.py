@@ -120,7 +120,7 @@ def test_heading_goals_on_a_grid_are_met_within_tolerance(graph):
     assert float(np.median(errors)) <= 8.0
 
 
-def test_missed_goals_are_searched_again_with_wider_bins(graph, monkeypatch):
+def test_a_missed_pose_goal_is_searched_again_with_wider_bins(graph, monkeypatch):
     from vrz_cli.graph import navigate
 
     widths = []
@@ -136,11 +136,10 @@ def test_missed_goals_are_searched_again_with_wider_bins(graph, monkeypatch):
     # Out of reach, so every pass misses. A pose goal's second pass has the wider bins.
     mg.synthesize(graph, mg.NavigationQuery(0.0, 1e5, heading=0.0), motion=False, budget=4000, **STEP_SEARCH_OPTIONS)
     assert widths[:2] == [narrow, wide] and set(widths[1:]) == {wide}
-    # A position goal unfolds towards the goal with the narrow bins while that gets closer ...
+    # A position goal never: neither while it unfolds towards the goal, nor once a pass stalls (a goal walled in).
     widths.clear()
     mg.synthesize(graph, mg.NavigationQuery(0.0, 1e5), motion=False, budget=4000, **STEP_SEARCH_OPTIONS)
     assert len(widths) >= 2 and set(widths) == {narrow}
-    # ... and gets the wider bins once a pass stalls (a goal walled in).
     walls = (np.array([[-2.0, 6.0], [2.0, 6.0], [2.0, 6.3], [-2.0, 6.3]]),
              np.array([[-2.0, 8.0], [2.0, 8.0], [2.0, 8.3], [-2.0, 8.3]]),
              np.array([[-2.0, 6.0], [-1.7, 6.0], [-1.7, 8.3], [-2.0, 8.3]]),
@@ -148,8 +147,7 @@ def test_missed_goals_are_searched_again_with_wider_bins(graph, monkeypatch):
     widths.clear()
     answer = mg.synthesize(graph, mg.NavigationQuery(0.0, 7.2, obstacles=FloorPlan(np.zeros((0, 3)), walls, 0.3)),
                            motion=False, budget=4000, **STEP_SEARCH_OPTIONS)
-    assert not answer.reached and answer.expansions <= 4000
-    assert widths[0] == narrow and widths[-1] == wide
+    assert not answer.reached and widths and set(widths) == {narrow}
 
 
 def test_heading_goal_holds_on_the_assembled_motion(graph):

@@ -478,8 +478,7 @@ def _navigate_leg(tables, guide, start: _Reach, leg: _Leg, *, xi, quality_weight
                   nodes_per_cell, retry_nodes_per_cell, max_expansions, max_passes, budget):
     """Passes of A* with unfolding for one leg. Returns (goal reach or None, best node reach, best-Ξ_Δ reach, passes, expansions).
 
-    A pose goal missed in its first pass, and a position goal whose unfolding stalls, are searched again with
-    ``retry_nodes_per_cell`` nodes per bin (see below).
+    A pose goal missed in its first pass is searched again with ``retry_nodes_per_cell`` nodes per bin (see below).
     """
     prefix = start
     best_error = (navigation_error(start.frame, leg, xi)[0], start)
@@ -511,14 +510,11 @@ def _navigate_leg(tables, guide, start: _Reach, leg: _Leg, *, xi, quality_weight
         elif leg.heading is not None and expansions >= size and spent < budget:
             # A pose goal stalled with the pass cut short: search the same start again, twice as far (within the
             # budget). Unfolding towards the least Dubins estimate often lands beside the pose facing elsewhere;
-            # on the Bandai walks at θ this raised the pose goals met from 48 to 70 of 100.
+            # on the Bandai walks at θ this raised the pose goals met from 48 to 70 of 100. Position goals stop
+            # here instead: a goal out of reach would go on to spend the whole budget. (One more pass with the
+            # wider bins met the Bandai walks' one unmet grid goal, but on three straight walks it made a 20 × 20
+            # grid of mostly unreachable goals take 12 times as long.)
             pass_size = 2 * size
-            continue
-        elif leg.heading is None and nodes_per_cell < retry_nodes_per_cell and spent < budget:
-            # A position goal stalled: one more pass from the same start with the wider bins (the one goal of the
-            # Bandai walks' grid left unmet is met so). Only once: a goal out of reach would otherwise always
-            # spend the whole budget.
-            nodes_per_cell = retry_nodes_per_cell
             continue
         else:
             break
@@ -534,8 +530,8 @@ def navigate(tables: SearchTables, start_node: int, start_frame, query: Navigati
 
     ``budget`` bounds the expansions of each leg; ``style_mask`` (E,) bool marks
     the style's edges (None: no style). A leg with a goal heading missed in
-    its first pass, and one without whose unfolding stalls, is searched again
-    with ``retry_nodes_per_cell`` nodes per bin (default ``nodes_per_cell``).
+    its first pass is searched again with ``retry_nodes_per_cell`` nodes per
+    bin (default ``nodes_per_cell``).
     """
     if query.via_tolerance is None or np.ndim(query.via_tolerance) == 0:
         via_tolerances = [query.tolerance if query.via_tolerance is None else float(query.via_tolerance)] * len(query.via)

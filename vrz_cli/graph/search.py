@@ -53,13 +53,11 @@ STEP_SEARCH_OPTIONS = {"nodes_per_cell": 4, "retry_nodes_per_cell": 32}
 
 Four nodes per (cell, heading) bin instead of the default two: nodes of a
 dense graph lie a few centimetres apart, and with two the start bin fills
-before the search has left it. A goal missed in the first pass (with a
-heading) or whose unfolding stalls (without) is searched again with 32: a
-pose is met by few of the ways into a bin (the phase and speed of the step
-matter, not only where and which way). On the 60 Bandai walks at θ that
-met 97 of the 100 grid poses instead of 77, and the one position goal of
-the 81 left unmet; answers found without the retry are unchanged
-(docs/benchmarks.md).
+before the search has left it. A goal with a heading missed in the first
+pass is searched again with 32: a pose is met by few of the ways into a bin
+(the phase and speed of the step matter, not only where and which way). On
+the 60 Bandai walks at θ that met 97 of the 100 grid poses instead of 77;
+answers found in the first pass are unchanged (docs/benchmarks.md).
 """
 
 DEFAULT_BUDGET = 24000
@@ -135,8 +133,8 @@ def synthesize(
     unit Θ) and ``duration_weight`` (per second) weigh the path cost;
     ``greed`` ≥ 1 inflates the heuristic; ``cell`` metres is the state grid,
     whose (cell, 15° heading) bins each admit ``nodes_per_cell`` distinct
-    nodes (``retry_nodes_per_cell`` when a goal is searched again after a
-    miss, :func:`vrz_cli.graph.navigate.navigate`; default the same);
+    nodes (``retry_nodes_per_cell`` when a pose goal is searched again after
+    a miss, :func:`vrz_cli.graph.navigate.navigate`; default the same);
     ``max_expansions`` bounds one pass, ``max_passes`` the unfolding and
     ``budget`` the expansions of a navigation leg or style segment in all. With
     ``motion=False`` only the path and the errors are computed (the end frame
