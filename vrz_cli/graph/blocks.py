@@ -46,10 +46,9 @@ def fast_arccos(values: np.ndarray, root: np.ndarray, polynomial: np.ndarray) ->
     numpy's float32 arccos is a scalar libm call per element (15–40 ns on
     the development machine); the polynomial is ten vectorised passes.
     ``root`` and ``polynomial`` are scratch arrays of ``values``' shape.
-    Returns ``values``.
+    Returns ``values``. (Both callers clamp at 1 first, so ``1 − values`` is never negative: no clamp here.)
     """
     np.subtract(np.float32(1.0), values, out=root)
-    np.maximum(root, 0.0, out=root)
     np.sqrt(root, out=root)
     coefficients = _ACOS_COEFFICIENTS
     np.multiply(values, coefficients[0], out=polynomial)
