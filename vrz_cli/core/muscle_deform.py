@@ -55,7 +55,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from vrz_cli.core import quat
-from vrz_cli.core.vectors import cross, dot, perpendicular, unit
+from vrz_cli.core.triangles import signed_volume as mesh_volume  # noqa: F401  (the bake's name for it)
+from vrz_cli.core.vectors import dot, perpendicular, unit
 
 DEFORMATION_MODES = ("action-line", "ellipsoid")
 """How the axial stretch is measured: the path length ratio (our deformation) or the chord ratio (Scheepers)."""
@@ -385,21 +386,6 @@ def deformation_transforms(origins: np.ndarray, insertions: np.ndarray, lengths:
 
 
 # -- volume ------------------------------------------------------------------------
-def mesh_volume(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
-    """Signed volume (m³) of closed triangle meshes by the divergence theorem: Σ p0 · (p1 × p2) / 6.
-
-    ``points`` (…, P, 3) over any leading axes (frames, muscles), ``triangles``
-    (T, 3) indices with outward (counter-clockwise) winding; the result has
-    the leading shape. A closed mesh's volume does not depend on the origin.
-    """
-    points = np.asarray(points, dtype=np.float64)
-    triangles = np.asarray(triangles, dtype=np.int64)
-    p0 = points[..., triangles[:, 0], :]
-    p1 = points[..., triangles[:, 1], :]
-    p2 = points[..., triangles[:, 2], :]
-    return np.sum(dot(p0, cross(p1, p2)), axis=-1) / 6.0
-
-
 def deformed_points(points: np.ndarray, translations: np.ndarray, orientations: np.ndarray, scales: np.ndarray) -> np.ndarray:
     """(…, P, 3) mesh points (P, 3) in the muscle frame moved by (…, 3)/(…, 4)/(…, 3) TRS: ``t + R (s ∘ p)``."""
     points = np.asarray(points, dtype=np.float64)

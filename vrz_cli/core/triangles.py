@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from vrz_cli.core.vectors import cross, dot
+
 __all__ = ["signed_volume", "triangle_areas", "vertex_normals"]
 
 
@@ -41,7 +43,16 @@ def vertex_normals(points: np.ndarray, triangles: np.ndarray, fallback: np.ndarr
     return np.where(tiny[:, None], fallback, normals)
 
 
-def signed_volume(points: np.ndarray, triangles: np.ndarray) -> float:
-    """Volume enclosed by a closed mesh; positive when triangles wind outwards."""
-    corners = points[triangles]
-    return float(np.einsum("ij,ij->i", corners[:, 0], np.cross(corners[:, 1], corners[:, 2])).sum() / 6.0)
+def signed_volume(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
+    """Signed volume enclosed by closed triangle meshes, by the divergence theorem: Σ p0 · (p1 × p2) / 6.
+
+    ``points`` (…, V, 3) over any leading axes (frames, muscles); the result
+    has the leading shape (a numpy scalar for one mesh). Positive when the
+    triangles wind outwards; a closed mesh's volume does not depend on the origin.
+    """
+    points = np.asarray(points, dtype=np.float64)
+    triangles = np.asarray(triangles, dtype=np.int64)
+    p0 = points[..., triangles[:, 0], :]
+    p1 = points[..., triangles[:, 1], :]
+    p2 = points[..., triangles[:, 2], :]
+    return np.sum(dot(p0, cross(p1, p2)), axis=-1) / 6.0
