@@ -14,12 +14,12 @@ from __future__ import annotations
 
 import logging
 import math
-import os
 import time
 from collections.abc import Sequence
 
 import numpy as np
 
+from vrz_cli.core.parallel import local_workers
 from vrz_cli.errors import BadDataError, UsageError
 from vrz_cli.graph.candidates import candidate_search
 from vrz_cli.graph.clip import Clip, heading_and_tilt, rotate_xz
@@ -369,7 +369,7 @@ def build_motion_graph(
         raise UsageError(f"workers must be >= 1 and block >= 16, got {workers!r} and {block!r}")
     clips = tuple(clips)
     if workers is None:
-        workers = min(2, os.cpu_count() or 1)
+        workers = local_workers()
     grid = analysis_grid(clips, blend_window=float(blend_window), analysis_rate=float(analysis_rate), joint_weights=joint_weights,
                           velocity_weight=float(velocity_weight), minimum_jump=float(minimum_jump), metric=metric)
     cycle_limit = float(threshold if cycle_threshold is None else cycle_threshold)

@@ -38,7 +38,6 @@ transitions rougher than the clips (:func:`smooth_candidates`).
 
 from __future__ import annotations
 
-import os
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -50,7 +49,7 @@ from vrz_cli.core.skeleton import forward_kinematics
 from vrz_cli.graph.blend import transition_motion
 from vrz_cli.graph.clip import Clip, JointFrames, apply_rigid_to_root, blend_offsets, rotate_xz, sample_clip, smoothstep
 from vrz_cli.graph.graph import MotionGraph
-from vrz_cli.graph.parallel import shared_map
+from vrz_cli.core.parallel import local_workers, shared_map
 
 __all__ = ["TransitionSmoothness", "measured_joints", "plain_blend_speed_changes", "smooth_candidates", "source_speed_bounds",
            "speed_changes", "transition_smoothness", "within_source_bounds"]
@@ -529,7 +528,7 @@ def _screen(table: JointFrames, world: np.ndarray, top: int, source_clip: np.nda
 
     starts = range(0, count, chunk)
     # On threads: numpy releases the GIL in the chunks' array passes, and the screen is too short to pay for forking.
-    parts = shared_map(screen, starts, min(2, os.cpu_count() or 1), processes=False)
+    parts = shared_map(screen, starts, local_workers(), processes=False)
     for start, (chunk_changes, chunk_tolerance) in zip(starts, parts):
         changes[start:start + chunk_changes.shape[0]] = chunk_changes
         tolerance[start:start + chunk_changes.shape[0]] = chunk_tolerance

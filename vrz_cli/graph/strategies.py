@@ -21,7 +21,7 @@ from vrz_cli.errors import UsageError
 from vrz_cli.graph.clip import Clip, root_frames
 from vrz_cli.graph.blocks import DistanceBlocks, block_ranges, settled_minima_in
 from vrz_cli.graph.cost import AnalysisGrid, direct_theta
-from vrz_cli.graph.parallel import shared_jobs
+from vrz_cli.core.parallel import shared_jobs
 
 __all__ = [
     "STRATEGIES",

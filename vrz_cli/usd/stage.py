@@ -39,6 +39,7 @@ from typing import Iterator
 from pxr import Sdf, Tf, Usd, UsdGeom
 
 from vrz_cli.core.names import make_identifier
+from vrz_cli.core.parallel import local_workers, shared_map
 from vrz_cli.io.atomic import named_path
 from vrz_cli.errors import BadDataError, LayerPermissionError, UsageError
 from vrz_cli.usd.asset_folder import ASSET_MARKER, ENTITIES, LAYER_FORMATS, move_into_place, new_output
@@ -279,19 +280,12 @@ class Asset:
 
     @classmethod
     def open_many(cls, paths, *, workers: int | None = None) -> list["Asset"]:
-        """:meth:`open` of every path, in order, on up to ``workers`` threads (default: up to 2).
+        """:meth:`open` of every path, in order, on up to ``workers`` threads (default :func:`local_workers`).
 
         Sdf's parser releases the GIL, so two threads read a library of text
         layers in about half the time. The first path that fails (in order) raises its error.
         """
-        paths = list(paths)
-        count = min(len(paths), max(1, int(workers if workers is not None else min(2, os.cpu_count() or 1))))
-        if count < 2:
-            return [cls.open(path) for path in paths]
-        from concurrent.futures import ThreadPoolExecutor
-
-        with ThreadPoolExecutor(max_workers=count) as pool:
-            return list(pool.map(cls.open, paths))
+        return shared_map(cls.open, list(paths), local_workers() if workers is None else workers, processes=False)
 
     @classmethod
     def open(cls, path: str | os.PathLike, *, only: tuple[str, ...] | None = None) -> "Asset":

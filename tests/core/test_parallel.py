@@ -12,7 +12,7 @@ import time
 import numpy as np
 import pytest
 
-from vrz_cli.graph.parallel import shared_map
+from vrz_cli.core.parallel import shared_map
 
 
 @pytest.mark.parametrize("processes", [True, False])
@@ -49,7 +49,7 @@ def test_a_daemonic_process_shares_on_threads():
 
 _KILLED_PARENT = """
 import os, sys, time
-from vrz_cli.graph.parallel import shared_map
+from vrz_cli.core.parallel import shared_map
 
 def work(item):
     os.write(1, f"{os.getpid()}\\n".encode())  # one write: the two workers' lines cannot interleave

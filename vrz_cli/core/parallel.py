@@ -1,13 +1,15 @@
 """Work shared among a few local workers: forked processes or threads.
 
-The motion-graph steps share numpy work over their chunks (the candidate
-search's tiles, the smoothness screen's transitions). The candidate search
+Steps share their work over chunks: the motion graph's candidate search
+(its tiles), its smoothness screen (transitions), the opening of a library's
+assets (:meth:`vrz_cli.usd.stage.Asset.open_many`). The candidate search
 spends a good part of its time in Python between numpy calls, so threads
 contend for the GIL: on bandai1 its fine tiles took 4.25 s on two threads
 (7.6 s CPU) and 3.47 s in two forked processes (6.8 s CPU), 6.17 s in one.
 A forked worker inherits the work and its data (copy on write); only an
 item's index and its result cross between processes, so the work may be a
-closure over large arrays. The workers only run numpy: no USD, no logging.
+closure over large arrays. Forked workers only run numpy: no USD, no logging
+(USD work goes to threads).
 They are forked on Linux only (elsewhere forking a process that has started
 system frameworks' threads is not safe), and the kernel kills each worker
 when the command dies (``PR_SET_PDEATHSIG``): a killed command leaves no
@@ -19,14 +21,19 @@ Results come back in the order of the items, whoever ran them.
 
 from __future__ import annotations
 
-import multiprocessing
 import os
 import signal
 import sys
 from collections.abc import Callable, Sequence
 from typing import Any
 
-__all__ = ["shared_jobs", "shared_map"]
+__all__ = ["local_workers", "shared_jobs", "shared_map"]
+
+
+def local_workers() -> int:
+    """How many local workers a step uses by default: up to two, the CPU count (the development machine has two;
+    past that the steps' Python between numpy calls and their memory are what grow)."""
+    return min(2, os.cpu_count() or 1)
 
 _WORK: tuple[Callable[[Any], Any], Sequence[Any]] | None = None
 """``(work, items)`` of the map in progress, inherited by the forked workers."""
@@ -57,6 +64,9 @@ def shared_map(work: Callable[[Any], Any], items: Sequence[Any], workers: int, *
     count = min(max(1, int(workers)), len(items))
     if count < 2:
         return [work(item) for item in items]
+    # Imported here: every command that opens assets imports this module, and a pool (with multiprocessing) costs
+    # a one-file import about 30 ms.
+    import multiprocessing
     from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 
     if processes and sys.platform.startswith("linux") and not multiprocessing.current_process().daemon:
