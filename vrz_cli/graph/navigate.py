@@ -524,14 +524,14 @@ def _navigate_leg(tables, guide, start: _Reach, leg: _Leg, *, xi, quality_weight
 
 
 def navigate(tables: SearchTables, start_node: int, start_frame, query: NavigationQuery, *, xi, quality_weight,
-             duration_weight, greed, cell, nodes_per_cell, max_expansions, max_passes, budget,
-             style_mask: np.ndarray | None, retry_nodes_per_cell: int | None = None) -> NavigationOutcome:
+             duration_weight, greed, cell, nodes_per_cell, retry_nodes_per_cell, max_expansions, max_passes, budget,
+             style_mask: np.ndarray | None) -> NavigationOutcome:
     """Answer a navigation query from ``start_node`` placed at root frame ``start_frame`` (module docstring).
 
     ``budget`` bounds the expansions of each leg; ``style_mask`` (E,) bool marks
     the style's edges (None: no style). A leg with a goal heading missed in
     its first pass is searched again with ``retry_nodes_per_cell`` nodes per
-    bin (default ``nodes_per_cell``).
+    bin.
     """
     if query.via_tolerance is None or np.ndim(query.via_tolerance) == 0:
         via_tolerances = [query.tolerance if query.via_tolerance is None else float(query.via_tolerance)] * len(query.via)
@@ -545,7 +545,6 @@ def navigate(tables: SearchTables, start_node: int, start_frame, query: Navigati
     legs = [_Leg(float(x), float(z), None, tolerance, 0.0, True) for (x, z), tolerance in zip(query.via, via_tolerances)]
     legs.append(_Leg(float(query.x), float(query.z), query.heading, float(query.tolerance), float(query.heading_tolerance), False))
     reach = _Reach((), None, tuple(float(value) for value in start_frame), 0.0, 0.0, int(start_node))
-    retry_nodes = nodes_per_cell if retry_nodes_per_cell is None else int(retry_nodes_per_cell)
     outcomes: list[LegOutcome] = []
     passes = expansions = 0
     budget_hit = False
@@ -553,7 +552,7 @@ def navigate(tables: SearchTables, start_node: int, start_frame, query: Navigati
         guide = _Guide(tables, leg, style_mask, query.off_style_weight, query.obstacles)
         goal, closest, least_error, leg_passes, spent = _navigate_leg(
             tables, guide, reach, leg, xi=xi, quality_weight=quality_weight, duration_weight=duration_weight, greed=greed,
-            cell=cell, nodes_per_cell=nodes_per_cell, retry_nodes_per_cell=retry_nodes,
+            cell=cell, nodes_per_cell=nodes_per_cell, retry_nodes_per_cell=retry_nodes_per_cell,
             max_expansions=max_expansions, max_passes=max_passes, budget=budget)
         passes += leg_passes
         expansions += spent
