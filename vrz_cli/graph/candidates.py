@@ -65,10 +65,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from vrz_cli.core.parallel import shared_jobs
 from vrz_cli.errors import UsageError
 from vrz_cli.graph.blocks import DistanceBlocks, block_ranges
 from vrz_cli.graph.cost import SAMPLE_WEIGHTS, AnalysisGrid
-from vrz_cli.core.parallel import shared_jobs
 
 logger = logging.getLogger(__name__)
 
