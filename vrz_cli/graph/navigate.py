@@ -44,7 +44,7 @@ from vrz_cli.graph.floor_plan import FloorPlan
 from vrz_cli.graph.paths import HEADING_BIN, Macro, SearchTables, compose_frame
 
 __all__ = ["OBSTACLE_MARGIN", "POSE_HIT_SECONDS", "NavigationQuery", "NavigationOutcome", "LegOutcome", "navigate", "dubins_length",
-           "turn_and_go_length", "navigation_error"]
+           "turn_and_go_length", "turn_and_go_remaining", "navigation_error"]
 
 OBSTACLE_MARGIN = 0.05
 POSE_HIT_SECONDS = 1.0
@@ -152,27 +152,43 @@ def turn_and_go_length(start, x: float, z: float, radius: float) -> float:
     plain distance would let the search flood everything around the start
     before it turns.
     """
-    # The math functions as module names: this runs for every child state of every navigation query.
-    dx, dz = x - start[1], z - start[2]
-    distance = _hypot(dx, dz)
-    if radius <= 0.0 or distance < 1e-12:
-        return distance
-    heading = start[0]
-    cosine, sine = _cos(heading), _sin(heading)
-    forward = sine * dx + cosine * dz  # along the facing (sin h, cos h)
-    side = cosine * dx - sine * dz  # to the body's left is +X at heading 0
-    side = abs(side)
-    offset = side - radius  # the goal relative to the centre of the turning circle on its side
-    if forward * forward + offset * offset < radius * radius:
-        offset = -side - radius  # inside that circle: turn the other way round (mirrored: the point lies beyond the far side)
-    centre_distance = _hypot(forward, offset)
-    squared = centre_distance * centre_distance - radius * radius
-    straight = _sqrt(squared) if squared > 0.0 else 0.0
-    turn = (_atan2(offset, forward) + _atan2(radius, straight)) % _TAU
-    if turn > _TAU - 1e-9:
-        turn = 0.0  # straight ahead, up to rounding
-    length = radius * turn + straight
-    return length if length > distance else distance
+    return turn_and_go_remaining(x, z, radius, 0.0)(start)
+
+
+def turn_and_go_remaining(x: float, z: float, radius: float, tolerance: float):
+    """``remaining(start)``: :func:`turn_and_go_length` from root frame ``start`` to (x, z) less ``tolerance`` m, at least 0.
+
+    A function bound to the point: the search calls it for every child state
+    of every position query, so the formula sits in it, not behind a second call.
+    """
+    # The math functions as module names, for the same reason.
+    def remaining(start) -> float:
+        dx, dz = x - start[1], z - start[2]
+        distance = _hypot(dx, dz)
+        if radius <= 0.0 or distance < 1e-12:
+            length = distance
+        else:
+            heading = start[0]
+            cosine, sine = _cos(heading), _sin(heading)
+            forward = sine * dx + cosine * dz  # along the facing (sin h, cos h)
+            side = cosine * dx - sine * dz  # to the body's left is +X at heading 0
+            side = abs(side)
+            offset = side - radius  # the goal relative to the centre of the turning circle on its side
+            if forward * forward + offset * offset < radius * radius:
+                offset = -side - radius  # inside that circle: turn the other way round (mirrored: beyond the far side)
+            centre_distance = _hypot(forward, offset)
+            squared = centre_distance * centre_distance - radius * radius
+            straight = _sqrt(squared) if squared > 0.0 else 0.0
+            turn = (_atan2(offset, forward) + _atan2(radius, straight)) % _TAU
+            if turn > _TAU - 1e-9:
+                turn = 0.0  # straight ahead, up to rounding
+            length = radius * turn + straight
+            if length < distance:
+                length = distance
+        value = length - tolerance
+        return value if value > 0.0 else 0.0
+
+    return remaining
 
 
 def dubins_length(start, goal, radius: float) -> float:
@@ -260,17 +276,12 @@ class _Guide:
         for every child of every expansion)."""
         leg, radius = self.leg, self.radius
         if leg.heading is None:
-            x, z, tolerance = leg.x, leg.z, leg.tolerance
+            return turn_and_go_remaining(leg.x, leg.z, radius, leg.tolerance)
+        goal, slack = (leg.heading, leg.x, leg.z), self.slack
 
-            def remaining(frame) -> float:
-                value = turn_and_go_length(frame, x, z, radius) - tolerance
-                return value if value > 0.0 else 0.0
-        else:
-            goal, slack = (leg.heading, leg.x, leg.z), self.slack
-
-            def remaining(frame) -> float:
-                value = dubins_length(frame, goal, radius) - slack
-                return value if value > 0.0 else 0.0
+        def remaining(frame) -> float:
+            value = dubins_length(frame, goal, radius) - slack
+            return value if value > 0.0 else 0.0
         return remaining
 
     def off_style(self, macro: Macro) -> float:
@@ -400,7 +411,7 @@ def _navigate_pass(tables: SearchTables, guide: _Guide, start_node: int, start_f
     remaining_of, position_goal = guide.remaining, leg.heading is None
     goal_x, goal_z, tolerance, heuristic_rate = leg.x, leg.z, leg.tolerance, greed * rate
     heappush, heappop, hypot, cos, sin = heapq.heappush, heapq.heappop, math.hypot, math.cos, math.sin
-    macros_from = tables.macros_from
+    macros_from, macro_reach = tables.macros_from, tables.macro_reach
     least_remaining, least_error = best_remaining[0], best_error[0]
     while heap and expansions < max_expansions:
         _, _, _, kind, index = heappop(heap)
@@ -415,7 +426,11 @@ def _navigate_pass(tables: SearchTables, guide: _Guide, start_node: int, start_f
         expansions += 1
         heading, x, z = frame
         cosine, sine = cos(heading), sin(heading)
-        for macro in macros_from(node):
+        macros = macros_from(node)
+        # No macro of a node further from the goal than the macros reach comes near it: their circles' tests skipped
+        # (the margin covers rounding, so no test that would pass is skipped).
+        goal_beyond = hypot(x - goal_x, z - goal_z) > macro_reach[node] + tolerance + 1e-6
+        for macro in macros:
             end = macro.end
             child_heading, child_x, child_z = heading + end[0], x + cosine * end[1] + sine * end[2], z - sine * end[1] + cosine * end[2]
             child_frame = (child_heading, child_x, child_z)
@@ -423,9 +438,12 @@ def _navigate_pass(tables: SearchTables, guide: _Guide, start_node: int, start_f
             visitors = closed.get(child_key)
             end_node = macro.end_node
             child_open = visitors is None or (end_node not in visitors and len(visitors) < nodes_per_cell)
-            centre = macro.centre
-            near_goal = hypot(x + cosine * centre[0] + sine * centre[1] - goal_x,
-                              z - sine * centre[0] + cosine * centre[1] - goal_z) <= macro.radius + tolerance
+            if goal_beyond:
+                near_goal = False
+            else:
+                centre = macro.centre
+                near_goal = hypot(x + cosine * centre[0] + sine * centre[1] - goal_x,
+                                  z - sine * centre[0] + cosine * centre[1] - goal_z) <= macro.radius + tolerance
             if not (child_open or near_goal):
                 continue
             clear = guide.clear(macro, frame) if floored else True

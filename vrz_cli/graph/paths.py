@@ -79,6 +79,9 @@ class SearchTables:
         self.cruise_speed = _cruise_speed(graph, self.frames, rates)
         self.turn_radius = _turn_radius(self.frames, rates)
         self.macros: dict[int, list[Macro]] = {}
+        self.macro_reach: dict[int, float] = {}
+        """Per node whose macros are built: how far from it (m, in its root frame) their root paths reach at most,
+        each path's circle centre distance plus radius."""
 
     def edge_path(self, edge_index: int) -> tuple[np.ndarray, np.ndarray]:
         start, stop = self.path_offsets[edge_index], self.path_offsets[edge_index + 1]
@@ -168,6 +171,7 @@ class SearchTables:
                     kept.append(chain)
             cached = [self._macro(chain) for chain in kept]
             self.macros[node] = cached
+            self.macro_reach[node] = max((math.hypot(*macro.centre) + macro.radius for macro in cached), default=0.0)
         return cached
 
     def _chain(self, node: int, first_edge: int) -> tuple:
