@@ -102,16 +102,34 @@ def from_euler(angles: np.ndarray, order: str) -> np.ndarray:
     angles = np.asarray(angles, dtype=np.float64)
     if angles.shape[-1] != len(order):
         raise ValueError(f"{len(order)} angles expected for order {order!r}, got {angles.shape[-1]}")
-    result = None
-    for column, axis_name in enumerate(order.upper()):
-        half = 0.5 * angles[..., column]
-        single = np.zeros((*angles.shape[:-1], 4))
-        single[..., _AXIS_INDEX[axis_name]] = np.sin(half)
-        single[..., 3] = np.cos(half)
-        result = single if result is None else multiply(result, single)
-    if result is None:
+    if not order:
         return identity(angles.shape[:-1])
-    return result
+    halves = 0.5 * angles
+    sines, cosines = np.sin(halves), np.cos(halves)
+    components = None
+    for column, axis_name in enumerate(order.upper()):
+        axis, sine, cosine = _AXIS_INDEX[axis_name], sines[..., column], cosines[..., column]
+        if components is None:
+            zero = np.zeros_like(sine)
+            components = tuple(sine if index == axis else cosine if index == 3 else zero for index in range(4))
+        else:
+            components = _times_axis_rotation(components, axis, sine, cosine)
+    return np.stack(components, axis=-1)
+
+
+def _times_axis_rotation(components, axis: int, sine, cosine) -> tuple:
+    """``q ⊗ (sine·e_axis + cosine)`` for ``q`` given as its (x, y, z, w) components.
+
+    The Hamilton product of :func:`multiply_components` with the rotation's
+    two zero components dropped: half the products, and the same values (the
+    terms kept are summed in the same order).
+    """
+    x, y, z, w = components
+    if axis == 0:
+        return w * sine + x * cosine, y * cosine + z * sine, z * cosine - y * sine, w * cosine - x * sine
+    if axis == 1:
+        return x * cosine - z * sine, w * sine + y * cosine, x * sine + z * cosine, w * cosine - y * sine
+    return x * cosine + y * sine, y * cosine - x * sine, w * sine + z * cosine, w * cosine - z * sine
 
 
 def to_matrix(q: np.ndarray) -> np.ndarray:

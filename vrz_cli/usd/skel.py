@@ -154,10 +154,14 @@ def write_animation(
 def stored_samples(local_translations: np.ndarray, local_rotations: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(F, J, 3) translations and (F, J, 4, x y z w) rotations as :func:`write_animation` stores them.
 
-    Both float32, the rotations made unit length first.
+    Both float32 (new arrays), the rotations made unit length first, and
+    every zero +0: a −0 (from sign flips and products with zero components)
+    is noise in a text layer, which prints it.
     """
-    return (np.ascontiguousarray(local_translations, dtype=np.float32),
-            np.ascontiguousarray(quat.normalize(local_rotations), dtype=np.float32))
+    # x + 0 is x but turns −0 into +0; the float32 conversion happens in the same pass.
+    zero = np.float32(0.0)
+    return (np.add(local_translations, zero, dtype=np.float32),
+            np.add(quat.normalize(local_rotations), zero, dtype=np.float32))
 
 
 def set_frame_samples(attribute, values, convert=None) -> None:
