@@ -121,7 +121,7 @@ class BakeMusclesResult:
         return lines
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class _Pose:
     """Skel-space joint transforms in metres: ``world`` (F, J, 4, 4), ``rotations`` (F, J, 4), and the rest pose."""
 
@@ -132,7 +132,7 @@ class _Pose:
     rest_rotations: np.ndarray
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class _Settings:
     """Per-muscle bake parameters in SI units."""
 
@@ -156,7 +156,7 @@ def _where(error, muscles, times) -> str:
     return f"muscle {muscles[error.muscle]!r} at frame {error.frame} (time code {float(times[error.frame]):g})"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class LineSamples:
     """Per frame × muscle, SI units: path ``lengths`` (F, M) m, ``velocities`` m/s, ``forces`` N, attachment
     ``origins``/``insertions`` (F, M, 3) m; the rest pose's ``rest_lengths`` (M,) and attachments (M, 3)."""

@@ -103,7 +103,7 @@ class ImportResult:
                 f"{self.convention or 'no preset'}{calibration})"]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class ConvertedMotion:
     """A BVH converted to vrz's frame: metres, the requested up axis."""
 

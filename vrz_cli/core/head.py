@@ -85,7 +85,7 @@ PART_NAMES = ("skin", "cavity", "upperTeeth", "lowerTeeth", "tongue", "eye", "ea
 MATERIAL_NAMES = ("skin", "lips", "mouth", "tongue", "teeth", "sclera", "iris", "pupil")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class HeadParts:
     """The neutral head in head coordinates (unit sphere scaled per axis by nothing yet).
 

@@ -41,7 +41,7 @@ _HEAD_OVER_HEIGHT = 0.084
 ENCLOSE_MARGIN = 1.04
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class HeadFrame:
     """Where the head is: ``centre`` (3,) and unit axes ``lateral`` (towards the
     character's left), ``up`` and ``forward`` in skel space, and ``semi_axes``

@@ -487,7 +487,7 @@ def transfer_blend_shapes(offsets: np.ndarray, triangles: np.ndarray, source_tri
     return np.einsum("svkc,vk->svc", offsets[:, corners], weights)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Lod:
     """One level of detail with its transferred attributes (None where the source had none).
 

@@ -70,7 +70,7 @@ MANNEQUIN_PRIM = "Mannequin"
 MANNEQUIN_COLOR = (0.72, 0.72, 0.76)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class MannequinMesh(SkinnedMesh):
     """The mannequin: a :class:`~vrz_cli.core.mesh.SkinnedMesh` in skel space at the rest pose, plus how it was built.
 

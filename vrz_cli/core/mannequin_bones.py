@@ -48,7 +48,7 @@ _NUB_LENGTH = (0.3, 0.01, 0.05)
 _NUB_RADIUS = 0.6
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Bones:
     """Bones of the mannequin, ordered so a bone's parent bone comes first.
 

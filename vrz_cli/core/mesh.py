@@ -92,7 +92,7 @@ class MaterialData:
         return {name: texture for name, texture in slots.items() if texture is not None}
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class BlendShapes:
     """The blend shapes (morph targets) of one mesh, dense.
 
@@ -127,7 +127,7 @@ class BlendShapes:
         return replace(self, offsets=self.offsets * factor)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class SkinnedMesh:
     """A skinned triangle mesh (see the module docstring for spaces and units).
 

@@ -331,7 +331,7 @@ def volume_preserving_scales(length_ratios: np.ndarray, rest_extents: np.ndarray
     return scales
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class MuscleTransforms:
     """Per frame and muscle: ``translations`` (F, M, 3) m, ``orientations`` (F, M, 4) x y z w, ``scales`` (F, M, 3)
     (width, height, axial) and the axial ``stretch`` (F, M) they were made from."""

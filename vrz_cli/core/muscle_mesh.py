@@ -35,7 +35,7 @@ TENDON_RADIUS_FRACTION = 0.12
 """Tendon radius as a fraction of the belly radius."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class MuscleMesh:
     """``points`` (P, 3) m in the muscle frame, ``triangles`` (T, 3) outward-wound, ``normals`` (P, 3) unit."""
 

@@ -249,7 +249,7 @@ def validate_musculature(musculature: Musculature) -> None:
 # --------------------------------------------------------------------------- geometry
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class _Layout:
     """Index arrays over all path points of all muscles, flattened in muscle order."""
 

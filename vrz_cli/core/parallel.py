@@ -22,7 +22,6 @@ Results come back in the order of the items, whoever ran them.
 from __future__ import annotations
 
 import os
-import signal
 import sys
 from collections.abc import Callable, Sequence
 from typing import Any
@@ -42,6 +41,7 @@ _WORK: tuple[Callable[[Any], Any], Sequence[Any]] | None = None
 def _follow_parent(parent: int) -> None:
     """A worker's initializer: die with the process that forked it (Linux ``prctl(PR_SET_PDEATHSIG, SIGKILL)``)."""
     import ctypes
+    import signal
 
     ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL, 0, 0, 0)  # 1: PR_SET_PDEATHSIG
     if os.getppid() != parent:

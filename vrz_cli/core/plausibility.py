@@ -83,7 +83,7 @@ class Limits:
     twist_limits_deg: dict[str, float] = field(default_factory=lambda: dict(TWIST_LIMITS_DEG))
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Track:
     """One skeleton's clip: rest pose, H-Anim names (``""`` where none), joint-local
     rotations (F, J, 4, x y z w), world rotations (F, J, 4) and positions (F, J, 3) in
@@ -104,7 +104,7 @@ class Track:
         return self.hanim.index(hanim_name) if hanim_name in self.hanim else None
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class FloorHeights:
     """Per-frame lowest skinned point (metres, skel-space Y): overall (F,) and per foot side (F,)."""
 

@@ -29,7 +29,7 @@ SOLE_POINTS = 384
 """At most this many points per foot (a spread subset of the mesh's lowest foot vertices)."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Sole:
     """Points of one foot: joint indices and weights (P, K) and each point in each
     influence's bind frame (P, K, 3), metres; ``rest_lowest`` the lowest point's

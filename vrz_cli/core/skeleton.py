@@ -19,7 +19,7 @@ import numpy as np
 from vrz_cli.core import quat
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Skeleton:
     """Topology and rest pose of a skeleton.
 

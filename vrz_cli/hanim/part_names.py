@@ -67,7 +67,7 @@ class Body:
     cost: float
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Scene:
     """What the naming needs besides the body: the tree, its branches and markers, joint names (for hints),
     the pose's positions, its unit left axis, the pelvis position (the midline) and, when they can be

@@ -36,7 +36,7 @@ class ReferenceSite(NamedTuple):
         return site_kind(self.name) or "landmark"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class ReferenceSkeleton:
     """An H-Anim humanoid at its default pose, for one level of articulation.
 

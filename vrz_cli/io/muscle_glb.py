@@ -19,7 +19,7 @@ from vrz_cli.errors import BadDataError
 from vrz_cli.io.gltf.read import accessor_array, read_gltf
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class GivenMesh:
     """``points`` (P, 3) m in scene space, ``triangles`` (T, 3)."""
 

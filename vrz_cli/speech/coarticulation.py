@@ -138,7 +138,7 @@ class CoarticulationOptions:
         return self.visual_lead_seconds + self.video_latency_seconds - self.audio_latency_seconds - travel
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class VisemeCurves:
     """Per-frame viseme weights: ``weights[f, v]`` for ``visemes[v]`` at frame ``f``.
 
@@ -307,7 +307,7 @@ _EMOTION_ROCKETBOX = MappingProxyType({
 })
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class EmotionCurve:
     """An emotion's target weights over time: ``weights[f, k]`` for ``targets[k]``.
 

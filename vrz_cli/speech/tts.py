@@ -73,7 +73,7 @@ class Phone:
         return self.end - self.start
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class SynthesisChunk:
     """What an engine returns for one chunk of text.
 

@@ -283,7 +283,7 @@ def to_arpabet(symbols, phone_set: str) -> list[str]:
     return result
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class VisemeTrack:
     """Viseme segments: ``visemes[i]`` from ``starts[i]`` to ``ends[i]`` (seconds).
 

@@ -19,7 +19,7 @@ from vrz_cli.usd.schemas import HANIM_HUMANOID_API, HANIM_SITE
 from vrz_cli.usd.skel import SKELETON_PRIM, write_skeleton
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Site:
     """A site bound to joint ``joint`` (index) at ``offset`` in that joint's frame."""
 

@@ -33,7 +33,7 @@ from vrz_cli.usd.layer_files import quiet_usd
 from vrz_cli.usd.stage import Asset
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Clip:
     """One clip as streamed: ``rotations`` (F, J, 4, x y z w), ``translations`` (F, J, 3, metres), ``weights`` (F, B)."""
 
@@ -57,7 +57,7 @@ MUSCLE_VALUES = 11
 """Values per muscle and frame in :attr:`Muscles.values`: translation (3, m), rotation (4, x y z w), scale (3), force (1, N)."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Muscles:
     """The baked muscles of one clip as streamed: per clip frame and muscle, the mesh's transform and force.
 
@@ -75,7 +75,7 @@ class Muscles:
     force_range: tuple[float, float]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Scene:
     """An asset as the server sees it.
 
@@ -208,7 +208,7 @@ def read_muscles(asset: Asset, clip_times: dict[str, np.ndarray]) -> Muscles | N
     return Muscles(clip, tuple(names), values, (float(values[:, :, 10].min()), float(values[:, :, 10].max())))
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class LiveSpeech:
     """An utterance for a live avatar: ``weights`` (F, len(names)) at ``frames_per_second``, frame
     ``preroll_frames`` at the audio's start; ``wav`` the 16-bit mono WAV file's bytes, ``duration`` its seconds."""

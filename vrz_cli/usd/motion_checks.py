@@ -41,7 +41,7 @@ __all__ = ["CalibrationFrameRule", "FloorRule", "JointSpeedRule", "MotionData", 
 STANDING_REST_LEGS = 0.1
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class _Clip:
     """One clip posed on the skeleton, or ``problem`` when it cannot be."""
 

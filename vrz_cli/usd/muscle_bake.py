@@ -38,7 +38,7 @@ OUTPUTS = ("muscle:length", "muscle:force", "muscle:scale", "muscle:velocity")
 _XFORM_OPS = ("xformOp:translate", "xformOp:orient", "xformOp:scale")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class BakeSamples:
     """What one bake writes, per frame × muscle: ``times`` (F,) time codes; ``lengths``, ``velocities``,
     ``forces`` (F, M) in stage units, stage units/s and N; ``scales`` (F, M, 3); and, with meshes,
@@ -65,7 +65,7 @@ class MuscleParameters:
     shape: str = "fusiform"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class BakedMesh:
     """A muscle mesh read back: ``points`` (P, 3) muscle frame, ``triangles`` (T, 3), ``normals`` (P, 3) or None,
     ``color`` (3,), and its TRS at ``times`` (F,) time codes: ``translations`` (F, 3), ``orientations`` (F, 4)

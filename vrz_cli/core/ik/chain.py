@@ -230,7 +230,7 @@ class ChainPose:
     end_rotation: np.ndarray
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Kinematics:
     positions: np.ndarray
     rotations: np.ndarray

@@ -58,7 +58,7 @@ class IKResult:
     converged: np.ndarray
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Problem:
     shape: tuple[int, ...]
     goal_position: np.ndarray

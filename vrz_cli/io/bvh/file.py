@@ -10,7 +10,6 @@ from __future__ import annotations
 import math
 import re
 from dataclasses import dataclass
-from decimal import Decimal
 from typing import Sequence
 
 import numpy as np
@@ -172,6 +171,8 @@ def snap_frame_rate(frame_time: float) -> float:
     nearest = round(rate)
     if nearest >= 1 and abs(rate - nearest) <= 1e-9 * rate:
         return float(nearest)
+    from decimal import Decimal  # here: only rates off a whole number get here, and decimal costs a millisecond to load
+
     exponent = Decimal(repr(seconds)).as_tuple().exponent
     half_unit = 0.5 * 10.0 ** int(exponent) * (1.0 + 1e-9)
     for candidates in (_COMMON_INTEGER_RATES, _COMMON_NTSC_RATES):

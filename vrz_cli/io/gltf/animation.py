@@ -42,7 +42,7 @@ MERGE_MODES = ("auto", "never", "all")
 """How glTF animations become clips (:func:`animation_groups`); the first is the default."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class CharacterClip:
     """One animation on the frame grid: ``translations`` (F, J, 3), ``rotations``
     (F, J, 4, x y z w), ``scales`` (F, J, 3) joint-local, for every joint;

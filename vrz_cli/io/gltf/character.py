@@ -129,7 +129,7 @@ SUPPORTED_EXTENSIONS = frozenset({
 })
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class CharacterSkeleton:
     """The skeleton in skel space (= glTF scene space, metres).
 

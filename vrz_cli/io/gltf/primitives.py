@@ -23,7 +23,7 @@ logger = logging.getLogger(__name__)
 __all__ = ["Primitive", "merge_primitives", "read_primitive", "target_names"]
 
 
-@dataclass
+@dataclass(eq=False)
 class Primitive:
     points: np.ndarray
     normals: np.ndarray | None

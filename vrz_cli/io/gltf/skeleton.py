@@ -193,7 +193,7 @@ def _uniform(values: np.ndarray) -> float | None:
     return mean
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class ScalePlan:
     """How node TRS becomes joint TRS: ancestors folded into roots, uniform scales pushed down.
 
