@@ -542,14 +542,14 @@ def _navigate_leg(tables, guide, start: _Reach, leg: _Leg, *, xi, quality_weight
 
 
 def navigate(tables: SearchTables, start_node: int, start_frame, query: NavigationQuery, *, xi, quality_weight,
-             duration_weight, greed, cell, nodes_per_cell, retry_nodes_per_cell, max_expansions, max_passes, budget,
-             style_mask: np.ndarray | None) -> NavigationOutcome:
+             duration_weight, greed, pose_greed, cell, nodes_per_cell, retry_nodes_per_cell, max_expansions, max_passes,
+             budget, style_mask: np.ndarray | None) -> NavigationOutcome:
     """Answer a navigation query from ``start_node`` placed at root frame ``start_frame`` (module docstring).
 
     ``budget`` bounds the expansions of each leg; ``style_mask`` (E,) bool marks
     the style's edges (None: no style). A leg with a goal heading missed in
     its first pass is searched again with ``retry_nodes_per_cell`` nodes per
-    bin.
+    bin; its heuristic is inflated by ``pose_greed``, the other legs' by ``greed``.
     """
     if query.via_tolerance is None or np.ndim(query.via_tolerance) == 0:
         via_tolerances = [query.tolerance if query.via_tolerance is None else float(query.via_tolerance)] * len(query.via)
@@ -569,8 +569,8 @@ def navigate(tables: SearchTables, start_node: int, start_frame, query: Navigati
     for position, leg in enumerate(legs):
         guide = _Guide(tables, leg, style_mask, query.off_style_weight, query.obstacles)
         goal, closest, least_error, leg_passes, spent = _navigate_leg(
-            tables, guide, reach, leg, xi=xi, quality_weight=quality_weight, duration_weight=duration_weight, greed=greed,
-            cell=cell, nodes_per_cell=nodes_per_cell, retry_nodes_per_cell=retry_nodes_per_cell,
+            tables, guide, reach, leg, xi=xi, quality_weight=quality_weight, duration_weight=duration_weight,
+            greed=greed if leg.heading is None else pose_greed, cell=cell, nodes_per_cell=nodes_per_cell, retry_nodes_per_cell=retry_nodes_per_cell,
             max_expansions=max_expansions, max_passes=max_passes, budget=budget)
         passes += leg_passes
         expansions += spent

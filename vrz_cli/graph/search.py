@@ -48,7 +48,7 @@ __all__ = [
     "assemble_motion",
 ]
 
-STEP_SEARCH_OPTIONS = {"nodes_per_cell": 4, "retry_nodes_per_cell": 32}
+STEP_SEARCH_OPTIONS = {"nodes_per_cell": 4, "retry_nodes_per_cell": 32, "pose_greed": 2.5}
 """Search settings of the ``synth`` and ``graph-eval`` steps on stored graphs.
 
 Four nodes per (cell, heading) bin instead of the default two: nodes of a
@@ -57,7 +57,12 @@ before the search has left it. A goal with a heading missed in the first
 pass is searched again with 32: a pose is met by few of the ways into a bin
 (the phase and speed of the step matter, not only where and which way). On
 the 60 Bandai walks at θ that met 97 of the 100 grid poses instead of 77;
-answers found in the first pass are unchanged (docs/benchmarks.md).
+answers found in the first pass are unchanged. A goal with a heading is
+searched with greed 2.5 instead of 2: on the four benchmark graphs its
+queries took half the time or less (median and p99), the Bandai walks at θ
+met all 100 grid poses, and the paths' mean cost (Θ + seconds) changed by
+−4 to +9 % (docs/design.md). Position goals keep greed 2: at 2.5 and 3 their
+paths got worse and cmu16's queries slower.
 """
 
 DEFAULT_BUDGET = 24000
@@ -116,6 +121,7 @@ def synthesize(
     quality_weight: float = 1.0,
     duration_weight: float = 1.0,
     greed: float = 2.0,
+    pose_greed: float | None = None,
     cell: float = 0.5,
     nodes_per_cell: int = 2,
     retry_nodes_per_cell: int | None = None,
@@ -131,7 +137,8 @@ def synthesize(
 
     ``xi`` weighs position against heading in Ξ_Δ; ``quality_weight`` (per
     unit Θ) and ``duration_weight`` (per second) weigh the path cost;
-    ``greed`` ≥ 1 inflates the heuristic; ``cell`` metres is the state grid,
+    ``greed`` ≥ 1 inflates the heuristic (``pose_greed`` for a goal with a
+    heading; default the same); ``cell`` metres is the state grid,
     whose (cell, 15° heading) bins each admit ``nodes_per_cell`` distinct
     nodes (``retry_nodes_per_cell`` when a pose goal is searched again after
     a miss, :func:`vrz_cli.graph.navigate.navigate`; default the same);
@@ -145,11 +152,12 @@ def synthesize(
     if not 0.0 <= xi <= 1.0:
         raise UsageError(f"xi must lie in [0, 1], got {xi!r}")
     retry_nodes_per_cell = nodes_per_cell if retry_nodes_per_cell is None else retry_nodes_per_cell
-    if greed < 1.0 or cell <= 0.0 or min(nodes_per_cell, retry_nodes_per_cell) < 1 or max_expansions < 1 or max_passes < 1:
+    pose_greed = greed if pose_greed is None else pose_greed
+    if min(greed, pose_greed) < 1.0 or cell <= 0.0 or min(nodes_per_cell, retry_nodes_per_cell) < 1 or max_expansions < 1 or max_passes < 1:
         raise UsageError(
-            f"need greed >= 1, cell > 0, nodes_per_cell >= 1, retry_nodes_per_cell >= 1, max_expansions >= 1, "
-            f"max_passes >= 1; got {greed!r}, {cell!r}, {nodes_per_cell!r}, {retry_nodes_per_cell!r}, {max_expansions!r}, "
-            f"{max_passes!r}")
+            f"need greed >= 1, pose_greed >= 1, cell > 0, nodes_per_cell >= 1, retry_nodes_per_cell >= 1, "
+            f"max_expansions >= 1, max_passes >= 1; got {greed!r}, {pose_greed!r}, {cell!r}, {nodes_per_cell!r}, "
+            f"{retry_nodes_per_cell!r}, {max_expansions!r}, {max_passes!r}")
     start_node = int(start_node)
     tables = search_tables(graph)
     rate = graph.frames_per_second if frames_per_second is None else float(frames_per_second)
@@ -164,7 +172,7 @@ def synthesize(
         mask = None if query.style is None else style_mask(graph, query.style)
         outcome = navigate(
             tables, start_node, start_world, query, xi=xi, quality_weight=quality_weight,
-            duration_weight=duration_weight, greed=greed, cell=cell, nodes_per_cell=nodes_per_cell,
+            duration_weight=duration_weight, greed=greed, pose_greed=pose_greed, cell=cell, nodes_per_cell=nodes_per_cell,
             retry_nodes_per_cell=retry_nodes_per_cell,
             max_expansions=max_expansions, max_passes=max_passes, budget=budget, style_mask=mask)
         path, stop_time, predicted = outcome.edges, outcome.stop_time, outcome.frame
