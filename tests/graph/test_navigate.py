@@ -150,6 +150,31 @@ def test_a_missed_pose_goal_is_searched_again_with_wider_bins(graph, monkeypatch
     assert not answer.reached and widths and set(widths) == {narrow}
 
 
+def test_pose_greed_inflates_only_legs_with_a_heading(graph, monkeypatch):
+    from vrz_cli.graph import navigate
+
+    greeds = []
+    search_pass = navigate._navigate_pass
+
+    def spy(*args, **kwargs):
+        greeds.append((args[4].heading is not None, kwargs["greed"]))
+        return search_pass(*args, **kwargs)
+
+    monkeypatch.setattr(navigate, "_navigate_pass", spy)
+    assert STEP_SEARCH_OPTIONS["pose_greed"] != 2.0  # the default greed, so the check below can tell them apart
+    # A landmark (a position leg) first, then the pose: each leg's passes use its own inflation.
+    mg.synthesize(graph, mg.NavigationQuery(3.0, 3.0, heading=math.pi / 2, via=((1.0, 2.0),)), motion=False,
+                  **STEP_SEARCH_OPTIONS)
+    assert {heading for heading, _ in greeds} == {False, True}
+    assert all(greed == (STEP_SEARCH_OPTIONS["pose_greed"] if heading else 2.0) for heading, greed in greeds)
+    # Without pose_greed a pose leg keeps greed.
+    greeds.clear()
+    mg.synthesize(graph, mg.NavigationQuery(3.0, 3.0, heading=math.pi / 2), motion=False, greed=1.5)
+    assert greeds and {greed for _, greed in greeds} == {1.5}
+    with pytest.raises(UsageError, match="pose_greed"):
+        mg.synthesize(graph, mg.NavigationQuery(3.0, 3.0, heading=0.0), motion=False, pose_greed=0.5)
+
+
 def test_heading_goal_holds_on_the_assembled_motion(graph):
     query = mg.NavigationQuery(3.0, 3.0, heading=math.pi / 2, tolerance=0.3, heading_tolerance=math.radians(15.0))
     answer = mg.synthesize(graph, query, **STEP_SEARCH_OPTIONS)
