@@ -96,3 +96,21 @@ def test_sample_motion_blocks_match_loadtxt(path):
         assert b"e" in block.lower()
         return
     assert values.tobytes() == expected.tobytes()
+
+
+@pytest.mark.parametrize("fault", [None, b"1.2.3", b"1-2", b"-", b"12345678901234567", b"9007199254740993"])
+def test_long_blocks_are_read_chunk_by_chunk_to_the_last_token(fault):
+    from vrz_cli.io.bvh import decimals
+
+    rows, columns = 1000, 31  # several chunks of tokens, the last one partial
+    assert rows * columns > 3 * decimals._CHUNK_TOKENS
+    rng = np.random.default_rng(7)
+    tokens = [f"{value:.6f}" for value in rng.uniform(-180.0, 180.0, rows * columns)]
+    if fault is not None:
+        tokens[-5] = fault.decode()  # in the last chunk: every chunk's checks count
+    block = "\n".join(" ".join(tokens[row * columns:(row + 1) * columns]) for row in range(rows)).encode() + b"\n"
+    values = parse_plain_decimals(block, rows, columns)
+    if fault is not None:
+        assert values is None
+        return
+    assert _bits(values.ravel()) == _bits([float(token) for token in tokens])

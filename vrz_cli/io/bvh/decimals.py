@@ -27,6 +27,8 @@ import numpy as np
 
 _WIDTH = 16
 """Longest token handled (characters)."""
+_CHUNK_TOKENS = 8192
+"""Tokens decoded together: a chunk's uint64 temporaries are 64 kB each."""
 _SPACE = 32
 # A byte's code: a digit's value, 16 for the decimal point, 0 for anything else.
 _CODE = np.zeros(256, dtype=np.uint8)
@@ -98,8 +100,34 @@ def parse_plain_decimals(block: bytes, rows: int, columns: int) -> np.ndarray | 
             return None
     codes = np.zeros(size + _WIDTH, dtype=np.uint8)
     np.take(_CODE, buffer, out=codes[_WIDTH:])
-    words = np.lib.stride_tricks.sliding_window_view(codes, _WIDTH)[ends].view("<u8")
-    del codes
+    windows = np.lib.stride_tricks.sliding_window_view(codes, _WIDTH)
+    values = np.empty(count, dtype=np.float64)
+    points = negatives = signs = 0
+    # Token by token in chunks: the dozen uint64 temporaries of a chunk stay in cache and in memory the allocator
+    # has already mapped (over a whole long take they are tens of MB of fresh pages, each a page fault).
+    for first_token in range(0, count, _CHUNK_TOKENS):
+        chunk = slice(first_token, first_token + _CHUNK_TOKENS)
+        chunk_values, chunk_points, chunk_negatives, chunk_signs = _chunk_values(windows, buffer, starts[chunk],
+                                                                                 ends[chunk], lengths[chunk])
+        if chunk_values is None:
+            return None
+        values[chunk] = chunk_values
+        points, negatives, signs = points + chunk_points, negatives + chunk_negatives, signs + chunk_signs
+    if points != block.count(b"."):
+        return None  # a token with two points
+    if negatives != block.count(b"-") or signs != block.count(b"-") + block.count(b"+"):
+        return None  # a sign inside a token
+    return values.reshape(rows, columns)
+
+
+def _chunk_values(windows: np.ndarray, buffer: np.ndarray, starts: np.ndarray, ends: np.ndarray, lengths: np.ndarray):
+    """(values, points, minus signs, signs) of the tokens ``starts`` … ``ends``; values None for a token out of bounds.
+
+    ``windows``: the 16-byte windows of the coded block (a window ends at a
+    token's end); the counts let the caller check that no token holds a
+    second point or an inner sign.
+    """
+    words = windows[ends].view("<u8")
     # Clear the bytes before each token, the first (16 - length) of its window: the low bytes of the
     # first word, then of the second (a shift by 64 bits gives 0).
     cleared_bits = (_WIDTH - lengths) * 8
@@ -107,29 +135,25 @@ def parse_plain_decimals(block: bytes, rows: int, columns: int) -> np.ndarray | 
     first = (words[:, 0] >> shift) << shift
     shift = np.maximum(cleared_bits - 64, 0).astype(np.uint64)
     second = (words[:, 1] >> shift) << shift
-    del shift, words
     place = ((first >> _U4) & _LOW_BITS) * _PLACE_FIRST >> _U56
     place += ((second >> _U4) & _LOW_BITS) * _PLACE_SECOND >> _U56
     whole = _eight_digits(first & _NIBBLES)
     whole *= _EIGHT_DIGITS
     whole += _eight_digits(second & _NIBBLES)
     has_point = place > 0
-    if int(np.count_nonzero(has_point)) != block.count(b"."):
-        return None  # a token with two points
     lead = buffer[starts]
     negative = lead == ord("-")
     signed = negative | (lead == ord("+"))
-    if int(np.count_nonzero(negative)) != block.count(b"-") or int(np.count_nonzero(signed)) != block.count(b"-") + block.count(b"+"):
-        return None  # a sign inside a token
+    counts = int(np.count_nonzero(has_point)), int(np.count_nonzero(negative)), int(np.count_nonzero(signed))
     if ((lengths - has_point - signed) < 1).any():
-        return None  # a token without digits
+        return (None, *counts)  # a token without digits
     fraction = (place - has_point).astype(np.intp)
     # The point is a 0 digit at 10^fraction: remove it.
     below = whole % _POWERS_OF_TEN[fraction]
     mantissa = np.where(has_point, below + (whole - below) // _U10, whole)
     if mantissa.max() >= _EXACT_LIMIT:
-        return None
+        return (None, *counts)
     values = mantissa.astype(np.float64)
     values /= _FLOAT_POWERS_OF_TEN[fraction]
     np.negative(values, out=values, where=negative)
-    return values.reshape(rows, columns)
+    return (values, *counts)
