@@ -271,3 +271,53 @@ def test_clips_the_coarse_grid_never_samples_are_searched_against_every_tile(wal
     for clip in unsampled:
         for row_tile in np.unique(np.flatnonzero(grid.row_valid & (grid.clip_of == clip)) // tile).tolist():
             assert all((min(row_tile, other), max(row_tile, other)) in pairs for other in range(tiles))
+
+
+@pytest.fixture(scope="module")
+def standing_grid(walks):
+    """The walks and two clips that stand on both feet (a walk's first frame held 3 s): no clean pair on their rows."""
+    import dataclasses
+
+    source = walks[0]
+    frames = int(3 * source.frames_per_second)
+    standing = [dataclasses.replace(source, name=f"stand_{index}",
+                                    local_translations=np.repeat(source.local_translations[index * 40:index * 40 + 1], frames, axis=0),
+                                    local_rotations=np.repeat(source.local_rotations[index * 40:index * 40 + 1], frames, axis=0))
+                for index in range(2)]
+    return _grid([*walks, *standing])
+
+
+def test_contact_reachable_tile_pairs_are_those_with_a_clean_pair_in_reach(standing_grid):
+    from vrz_cli.graph.candidates import contact_reachable
+
+    grid, tile = standing_grid, 32
+    ranges = block_ranges(grid.size, tile)
+    firsts, seconds = np.triu_indices(len(ranges))
+    reachable = contact_reachable(grid, ranges, firsts, seconds, EPSILON)
+    source, target = grid.contact_codes
+    assert (source == 0).any() and (source != 0).any()  # both kinds of rows, so the check can go either way
+
+    def clean_in_reach(rows_range, columns_range) -> bool:
+        rows = np.arange(max(rows_range[0] - EPSILON, 0), min(rows_range[1] + EPSILON, grid.size))
+        columns = np.arange(max(columns_range[0] - EPSILON, 0), min(columns_range[1] + EPSILON, grid.size))
+        ok = grid.contact_pairs(np.repeat(rows, columns.size), np.tile(columns, rows.size))[0]
+        return bool(ok.any())
+
+    expected = [clean_in_reach(ranges[a], ranges[b]) or clean_in_reach(ranges[b], ranges[a])
+                for a, b in zip(firsts.tolist(), seconds.tolist())]
+    assert reachable.tolist() == expected
+    assert 0 < reachable.sum() < reachable.size
+
+
+def test_tile_pairs_out_of_contact_reach_change_no_transition(standing_grid, monkeypatch):
+    from vrz_cli.graph import candidates
+
+    kwargs = dict(epsilon=EPSILON, slide_weight=1.0, tile=32)
+    filtered = candidate_search(standing_grid, mg.DEFAULT_THRESHOLD, **kwargs)
+    assert filtered[3].searched_pairs < filtered[3].tile_pairs  # the standing clips' tiles were left out
+    monkeypatch.setattr(candidates, "contact_reachable", lambda grid, ranges, firsts, seconds, epsilon: np.ones(len(firsts), bool))
+    everything = candidate_search(standing_grid, mg.DEFAULT_THRESHOLD, **kwargs)
+    assert everything[3].searched_pairs == everything[3].tile_pairs
+    assert filtered[0].size > 20
+    for ours, theirs in zip(filtered[:3], everything[:3]):
+        assert np.array_equal(ours, theirs)

@@ -61,7 +61,7 @@ from __future__ import annotations
 
 import logging
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -82,6 +82,7 @@ __all__ = [
     "coarse_stride",
     "coarse_tiles",
     "candidate_search",
+    "contact_reachable",
     "transition_recall",
 ]
 
@@ -106,6 +107,8 @@ class CandidateStats:
     tile_pairs: int
     candidate_pairs: int
     total_pairs: int
+    searched_pairs: int | None = None
+    """Of the ``tile_pairs``, those searched: the ones a clean transition can reach (:func:`contact_reachable`)."""
 
     @property
     def fraction(self) -> float:
@@ -340,6 +343,36 @@ def coarse_tiles(grid: AnalysisGrid, threshold: float, *, tile: int = DEFAULT_TI
                                                        candidate_pairs=int(directed.size), total_pairs=tiles * tiles)
 
 
+def contact_reachable(grid: AnalysisGrid, ranges, firsts: np.ndarray, seconds: np.ndarray, epsilon: int) -> np.ndarray:
+    """(K,) bool: which tile pairs ``(firsts[k], seconds[k])`` (indices into ``ranges``) can hold a transition at all.
+
+    A transition is settled on a clean pair (one foot planted alone at both
+    ends, on a contact point they share: :meth:`AnalysisGrid.contact_pairs`)
+    within ``epsilon`` samples of a local minimum inside the tile pair, in
+    either orientation. A tile pair without such a pair within that reach
+    yields nothing, whatever Θ is there; on bandai1 that is 839 of the 1,755
+    tile pairs the coarse pass keeps (gestures and idles stand on both feet,
+    and the grid lays slow clips out together). Exact: it only drops what
+    the search would find empty.
+    """
+    source, target = grid.contact_codes
+    bits = int(max(source.max(initial=0), target.max(initial=0))).bit_length()
+    starts = np.array([max(start - int(epsilon), 0) for start, _ in ranges], dtype=np.int64)
+    stops = np.array([min(stop + int(epsilon), grid.size) for _, stop in ranges], dtype=np.int64)
+
+    def reach(codes: np.ndarray) -> np.ndarray:
+        # Per tile, the OR of the codes over its samples ± epsilon: bit by bit, from running counts.
+        result = np.zeros(len(ranges), dtype=np.int64)
+        for bit in range(bits):
+            counts = np.concatenate(([0], np.cumsum((codes >> bit) & 1)))
+            result |= (counts[stops] > counts[starts]).astype(np.int64) << bit
+        return result
+
+    rows, columns = reach(source), reach(target)
+    firsts, seconds = np.asarray(firsts, dtype=np.int64), np.asarray(seconds, dtype=np.int64)
+    return ((rows[firsts] & columns[seconds]) | (rows[seconds] & columns[firsts])) != 0
+
+
 def candidate_search(grid: AnalysisGrid, threshold: float, *, epsilon: int, slide_weight: float, tile: int = DEFAULT_TILE,
                      workers: int = 1, scheduler: str | None = None, fast_acos: bool = True,
                      margin: float | None = DEFAULT_COARSE_MARGIN):
@@ -361,9 +394,12 @@ def candidate_search(grid: AnalysisGrid, threshold: float, *, epsilon: int, slid
         firsts, seconds, stats = candidate_tiles(grid, threshold, tile=tile)
     else:
         firsts, seconds, stats = coarse_tiles(grid, threshold, tile=tile, margin=float(margin), workers=workers)
-    logger.debug("candidate search: %d of %d tile pairs (%.1f %% of the directed pairs)", stats.tile_pairs,
-                 stats.tiles * (stats.tiles + 1) // 2, 100.0 * stats.fraction)
     ranges = block_ranges(grid.size, tile)
+    reachable = contact_reachable(grid, ranges, firsts, seconds, int(epsilon))
+    firsts, seconds = firsts[reachable], seconds[reachable]
+    stats = replace(stats, searched_pairs=int(firsts.size))
+    logger.debug("candidate search: %d of %d tile pairs (%.1f %% of the directed pairs), %d of them with clean pairs",
+                 stats.tile_pairs, stats.tiles * (stats.tiles + 1) // 2, 100.0 * stats.fraction, stats.searched_pairs)
     jobs = list(zip(firsts.tolist(), seconds.tolist()))
     common = dict(threshold=float(threshold), epsilon=int(epsilon), slide_weight=float(slide_weight), block=tile,
                   fast_acos=bool(fast_acos), chord_bound=True)

@@ -185,6 +185,22 @@ class AnalysisGrid:
         return (foot[source_index], masks[source_index], speeds[source_index],
                 foot[start_index], masks[start_index], speeds[offsets[target_clip] + target_frame])
 
+    @cached_property
+    def contact_codes(self) -> tuple[np.ndarray, np.ndarray]:
+        """Per sample as a source and as a target (N,) int64: a bit for each contact point planted with its foot alone.
+
+        Bit ``foot · P + point`` (``P`` contact points a foot), 0 when no foot
+        or both are planted. A pair (row, column) is clean (:meth:`contact_pairs`'s
+        ``ok``) exactly when the row's source code and the column's target code share a bit.
+        """
+        source_foot, source_mask, source_speed, target_foot, target_mask, _ = self.sample_contacts
+        points = source_speed.shape[-1]
+
+        def code(foot: np.ndarray, mask: np.ndarray) -> np.ndarray:
+            return np.where(foot >= 0, mask << (points * np.maximum(foot, 0)), 0).astype(np.int64)
+
+        return code(source_foot, source_mask), code(target_foot, target_mask)
+
     def contact_pairs(self, rows: np.ndarray, columns: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """For transitions (row, column): ``(ok, foot, point, slide)``.
 
