@@ -321,3 +321,18 @@ def test_tile_pairs_out_of_contact_reach_change_no_transition(standing_grid, mon
     assert filtered[0].size > 20
     for ours, theirs in zip(filtered[:3], everything[:3]):
         assert np.array_equal(ours, theirs)
+
+
+def test_the_coarse_pass_with_contact_reach_keeps_every_reachable_tile_pair(standing_grid):
+    from vrz_cli.graph.candidates import contact_reachable
+
+    grid, tile = standing_grid, 32
+    ranges = block_ranges(grid.size, tile)
+    firsts, seconds, _ = coarse_tiles(grid, mg.DEFAULT_THRESHOLD, tile=tile)
+    keep = contact_reachable(grid, ranges, firsts, seconds, EPSILON)
+    assert 0 < keep.sum() < keep.size
+    pruned_firsts, pruned_seconds, _ = coarse_tiles(grid, mg.DEFAULT_THRESHOLD, tile=tile, epsilon=EPSILON)
+    pruned = set(zip(pruned_firsts.tolist(), pruned_seconds.tolist()))
+    expected = set(zip(firsts[keep].tolist(), seconds[keep].tolist()))
+    assert expected <= pruned <= set(zip(firsts.tolist(), seconds.tolist()))
+    assert len(pruned) < len(firsts)  # coarse pairs that stand only for unreachable tiles were skipped

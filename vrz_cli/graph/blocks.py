@@ -162,17 +162,20 @@ class DistanceBlocks:
                 i0 - halo - row_start, i1 + halo - row_start, j0 - halo - column_start, j1 + halo - column_start,
                 not (i0 == j0 and i1 == j1))
 
-    def theta_pair(self, i0: int, i1: int, j0: int, j1: int, halo: int, limit: float | None = None
-                   ) -> tuple[np.ndarray, np.ndarray | None]:
+    def theta_pair(self, i0: int, i1: int, j0: int, j1: int, halo: int, limit: float | None = None,
+                   reach: tuple[np.ndarray, np.ndarray] | None = None) -> tuple[np.ndarray, np.ndarray | None]:
         """Θ over rows [i0−halo, i1+halo) × columns [j0−halo, j1+halo), and the mirrored block (J rows, I columns) unless I == J.
 
         ``halo`` must not exceed the engine's. With ``limit``, values at or
-        above it may come out as +inf (see the class docstring).
+        above it may come out as +inf (see the class docstring). ``reach``
+        (with the chord bound) is a pair of (N,) codes per sample as a row and as a
+        column (:meth:`AnalysisGrid.contact_reach`): Θ of a pair whose codes
+        share no bit may come out as +inf too.
         """
         if self.root_windows:
             return self._theta_pair_lagged(i0, i1, j0, j1, halo, limit)
         if limit is not None and self.chord_buffer is not None:
-            return self._theta_pair_pruned(i0, i1, j0, j1, halo, float(limit))
+            return self._theta_pair_pruned(i0, i1, j0, j1, halo, float(limit), reach)
         half = self.grid.half
         (row_start, column_start, size_rows, size_columns, r0, r1, c0, c1, a0, a1, b0, b1,
          mirrored_wanted) = self._layout(i0, i1, j0, j1, halo)
@@ -197,8 +200,9 @@ class DistanceBlocks:
                     target += velocity
         return self._theta_views((window,) * 3, a0, a1, b0, b1, half, mirrored_wanted)
 
-    def _theta_pair_pruned(self, i0: int, i1: int, j0: int, j1: int, halo: int, limit: float):
-        """:meth:`theta_pair` with a limit and the chord bound (see the class docstring): arccos only where Θ can be below it."""
+    def _theta_pair_pruned(self, i0: int, i1: int, j0: int, j1: int, halo: int, limit: float, reach=None):
+        """:meth:`theta_pair` with a limit and the chord bound (see the class docstring): arccos only where Θ can be below it
+        (and, with ``reach``, where the pair's codes share a bit)."""
         half = self.grid.half
         (row_start, column_start, size_rows, size_columns, r0, r1, c0, c1, a0, a1, b0, b1,
          mirrored_wanted) = self._layout(i0, i1, j0, j1, halo)
@@ -228,7 +232,8 @@ class DistanceBlocks:
         np.einsum("k,km->m", self.chord_weights, chords.reshape(joint_count, -1), out=summed)
         np.add(summed.reshape(rows, columns), velocity, out=window[local])
         needed = np.zeros((size_rows, size_columns), dtype=bool)
-        self._mark_needed(needed, window, a0, a1, b0, b1, half, mirrored_wanted, limit + _CHORD_SLACK)
+        allowed = None if reach is None else self._allowed(reach, i0, i1, j0, j1, halo, mirrored_wanted)
+        self._mark_needed(needed, window, a0, a1, b0, b1, half, mirrored_wanted, limit + _CHORD_SLACK, allowed)
         # The bound is +inf outside the box, so every marked sample lies in it.
         kept = np.flatnonzero(needed)
         window.fill(np.inf)
@@ -246,14 +251,34 @@ class DistanceBlocks:
             window.ravel()[kept] = joints
         return self._theta_views((window,) * 3, a0, a1, b0, b1, half, mirrored_wanted)
 
+    def _allowed(self, reach, i0: int, i1: int, j0: int, j1: int, halo: int, mirrored_wanted: bool):
+        """Which Θ samples of the block (and of its mirror, in the block's layout) have row and column codes sharing a bit."""
+        size = self.grid.size
+        rows, columns = np.arange(i0 - halo, i1 + halo), np.arange(j0 - halo, j1 + halo)
+
+        def codes(table: np.ndarray, samples: np.ndarray) -> np.ndarray:
+            # Samples off the grid (the halo at its ends) have no code: their Θ is +inf anyway.
+            return np.where((samples >= 0) & (samples < size), table[np.clip(samples, 0, size - 1)], 0)
+
+        as_row, as_column = reach
+        allowed = (codes(as_row, rows)[:, None] & codes(as_column, columns)[None, :]) != 0
+        # The mirror's Θ(b, a) has the column sample b as its row: the codes swap roles.
+        mirrored = (codes(as_column, rows)[:, None] & codes(as_row, columns)[None, :]) != 0 if mirrored_wanted else None
+        return allowed, mirrored
+
     @staticmethod
-    def _mark_needed(needed, bound, a0, a1, b0, b1, half, mirrored_wanted, limit):
-        """Mark in ``needed`` every D sample that a Θ of the block (or its mirror) with a ``bound`` below ``limit`` reads."""
+    def _mark_needed(needed, bound, a0, a1, b0, b1, half, mirrored_wanted, limit, allowed=None):
+        """Mark in ``needed`` every D sample that a Θ of the block (or its mirror) with a ``bound`` below ``limit`` reads.
+
+        ``allowed``: None, or (block, mirror) bool masks of the Θ samples to consider (the mirror's in the block's layout).
+        """
         u0, u1, u2 = SAMPLE_WEIGHTS
         low = u0 * bound[a0:a1, b0 - 2 * half:b1 - 2 * half]
         low += u1 * bound[a0 + half:a1 + half, b0 - half:b1 - half]
         low += u2 * bound[a0 + 2 * half:a1 + 2 * half, b0:b1]
         below = low < limit
+        if allowed is not None:
+            below &= allowed[0]
         for sample in range(3):
             needed[a0 + sample * half:a1 + sample * half, b0 - (2 - sample) * half:b1 - (2 - sample) * half] |= below
         if not mirrored_wanted:
@@ -262,6 +287,8 @@ class DistanceBlocks:
         low += u1 * bound[a0 - half:a1 - half, b0 + half:b1 + half]
         low += u2 * bound[a0:a1, b0 + 2 * half:b1 + 2 * half]
         below = low < limit
+        if allowed is not None:
+            below &= allowed[1]
         for sample in range(3):
             needed[a0 - (2 - sample) * half:a1 - (2 - sample) * half, b0 + sample * half:b1 + sample * half] |= below
 

@@ -257,8 +257,23 @@ def _tile_members(low: np.ndarray, high: np.ndarray) -> tuple[np.ndarray, np.nda
     return present, members.astype(np.float32)
 
 
-def _coarse_hits(grid: AnalysisGrid, coarse: _StridedGrid, stride: int, ranges, jobs, limit: float, tile: int) -> list:
-    """Directed fine tile pairs (``row tile · tiles + column tile``) near the valid coarse pairs below ``limit``, per part."""
+def _coarse_reach(grid: AnalysisGrid, low: np.ndarray, high: np.ndarray, tile: int, epsilon: int):
+    """Codes of the coarse samples (as a row, as a column) sharing a bit exactly when a tile pair the coarse pair stands
+    for is :func:`contact_reachable` (in either orientation)."""
+    ranges = block_ranges(grid.size, tile)
+    rows, columns = (np.bitwise_or.reduceat(codes, [start for start, _ in ranges]) for codes in grid.contact_reach(epsilon))
+    bits = int(max(rows.max(initial=0), columns.max(initial=0))).bit_length()
+    # Per coarse sample the OR over the (one or two) tiles it stands for; R(p) & C(q) or R(q) & C(p) as one AND.
+    as_row, as_column = rows[low] | rows[high], columns[low] | columns[high]
+    return as_row | (as_column << bits), as_column | (as_row << bits)
+
+
+def _coarse_hits(grid: AnalysisGrid, coarse: _StridedGrid, stride: int, ranges, jobs, limit: float, tile: int,
+                 epsilon: int | None = None) -> list:
+    """Directed fine tile pairs (``row tile · tiles + column tile``) near the valid coarse pairs below ``limit``, per part.
+
+    With ``epsilon``, only pairs that stand for a :func:`contact_reachable` tile pair (the rest would be dropped).
+    """
     engine = DistanceBlocks(coarse, ranges[0][1] - ranges[0][0], 0, fast_acos=True, chord_bound=True)
     tiles = (grid.size + tile - 1) // tile
     # A coarse sample stands for the fine samples within ±stride: the tiles of the fine samples stride before and
@@ -266,11 +281,14 @@ def _coarse_hits(grid: AnalysisGrid, coarse: _StridedGrid, stride: int, ranges, 
     fine = np.arange(coarse.size) * stride
     low = np.clip(fine - stride, 0, grid.size - 1) // tile
     high = np.clip(fine + stride, 0, grid.size - 1) // tile
+    reach = None if epsilon is None else _coarse_reach(grid, low, high, tile, epsilon)
     found = []
     for first, second in jobs:
         i0, i1 = ranges[first]
         j0, j1 = ranges[second]
-        theta, mirrored = engine.theta_pair(i0, i1, j0, j1, halo=0, limit=limit)
+        if reach is not None and not (np.bitwise_or.reduce(reach[0][i0:i1]) & np.bitwise_or.reduce(reach[1][j0:j1])):
+            continue  # no pair of the block pair stands for a reachable tile pair, in either orientation
+        theta, mirrored = engine.theta_pair(i0, i1, j0, j1, halo=0, limit=limit, reach=reach)
         for values, row0, column0 in ((theta, i0, j0), (mirrored, j0, i0)):
             if values is None:
                 continue
@@ -311,7 +329,7 @@ def _unsampled_clip_tiles(grid: AnalysisGrid, stride: int, tile: int) -> np.ndar
 
 
 def coarse_tiles(grid: AnalysisGrid, threshold: float, *, tile: int = DEFAULT_TILE, margin: float = DEFAULT_COARSE_MARGIN,
-                 workers: int = 1) -> tuple[np.ndarray, np.ndarray, CandidateStats]:
+                 workers: int = 1, epsilon: int | None = None) -> tuple[np.ndarray, np.ndarray, CandidateStats]:
     """Unordered tile pairs ``(first ≤ second)`` where Θ on the coarse grid comes below ``threshold + margin``.
 
     The coarse grid is every :func:`coarse_stride`-th sample (16× fewer
@@ -321,7 +339,9 @@ def coarse_tiles(grid: AnalysisGrid, threshold: float, *, tile: int = DEFAULT_TI
     never samples are candidates with every tile. A heuristic (Θ can dip below θ between
     coarse samples that all stay above θ + margin); the search's recall
     against the exact one is measured (docs/benchmarks.md). Without a stride
-    (``half`` not a multiple of 2 or 3) every tile pair is a candidate.
+    (``half`` not a multiple of 2 or 3) every tile pair is a candidate. With
+    ``epsilon`` (the search's settling reach, samples) the coarse pairs that stand only for tile pairs no clean
+    transition can reach (:func:`contact_reachable`) are not evaluated: the reachable tile pairs come out the same.
     """
     tile = int(tile)
     tiles = (grid.size + tile - 1) // tile
@@ -334,7 +354,7 @@ def coarse_tiles(grid: AnalysisGrid, threshold: float, *, tile: int = DEFAULT_TI
     ranges = block_ranges(coarse.size, _COARSE_BLOCK)
     jobs = [(first, second) for first in range(len(ranges)) for second in range(first, len(ranges))]
     limit = float(threshold) + float(margin)
-    found = shared_jobs(lambda share: _coarse_hits(grid, coarse, stride, ranges, share, limit, tile), jobs, workers)
+    found = shared_jobs(lambda share: _coarse_hits(grid, coarse, stride, ranges, share, limit, tile, epsilon), jobs, workers)
     found.append(_unsampled_clip_tiles(grid, stride, tile))
     directed = np.unique(np.concatenate(found))
     rows, columns = directed // tiles, directed % tiles
@@ -355,20 +375,7 @@ def contact_reachable(grid: AnalysisGrid, ranges, firsts: np.ndarray, seconds: n
     and the grid lays slow clips out together). Exact: it only drops what
     the search would find empty.
     """
-    source, target = grid.contact_codes
-    bits = int(max(source.max(initial=0), target.max(initial=0))).bit_length()
-    starts = np.array([max(start - int(epsilon), 0) for start, _ in ranges], dtype=np.int64)
-    stops = np.array([min(stop + int(epsilon), grid.size) for _, stop in ranges], dtype=np.int64)
-
-    def reach(codes: np.ndarray) -> np.ndarray:
-        # Per tile, the OR of the codes over its samples ± epsilon: bit by bit, from running counts.
-        result = np.zeros(len(ranges), dtype=np.int64)
-        for bit in range(bits):
-            counts = np.concatenate(([0], np.cumsum((codes >> bit) & 1)))
-            result |= (counts[stops] > counts[starts]).astype(np.int64) << bit
-        return result
-
-    rows, columns = reach(source), reach(target)
+    rows, columns = (np.bitwise_or.reduceat(codes, [start for start, _ in ranges]) for codes in grid.contact_reach(epsilon))
     firsts, seconds = np.asarray(firsts, dtype=np.int64), np.asarray(seconds, dtype=np.int64)
     return ((rows[firsts] & columns[seconds]) | (rows[seconds] & columns[firsts])) != 0
 
@@ -393,7 +400,8 @@ def candidate_search(grid: AnalysisGrid, threshold: float, *, epsilon: int, slid
     if margin is None or grid.metric != "vrz":
         firsts, seconds, stats = candidate_tiles(grid, threshold, tile=tile)
     else:
-        firsts, seconds, stats = coarse_tiles(grid, threshold, tile=tile, margin=float(margin), workers=workers)
+        firsts, seconds, stats = coarse_tiles(grid, threshold, tile=tile, margin=float(margin), workers=workers,
+                                              epsilon=int(epsilon))
     ranges = block_ranges(grid.size, tile)
     reachable = contact_reachable(grid, ranges, firsts, seconds, int(epsilon))
     firsts, seconds = firsts[reachable], seconds[reachable]

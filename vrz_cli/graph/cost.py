@@ -201,6 +201,27 @@ class AnalysisGrid:
 
         return code(source_foot, source_mask), code(target_foot, target_mask)
 
+    def contact_reach(self, distance: int) -> tuple[np.ndarray, np.ndarray]:
+        """:attr:`contact_codes` spread ``distance`` samples either way: per sample, the OR of the codes within ± distance.
+
+        A pair (row, column) has a clean pair within ``distance`` samples on
+        both axes exactly when its row's spread source code and its column's
+        spread target code share a bit.
+        """
+        distance = int(distance)
+        samples = np.arange(self.size)
+        low, high = np.maximum(samples - distance, 0), np.minimum(samples + distance + 1, self.size)
+
+        def spread(codes: np.ndarray) -> np.ndarray:
+            result = np.zeros_like(codes)
+            for bit in range(int(codes.max(initial=0)).bit_length()):
+                counts = np.concatenate(([0], np.cumsum((codes >> bit) & 1)))
+                result |= (counts[high] > counts[low]).astype(np.int64) << bit
+            return result
+
+        source, target = self.contact_codes
+        return spread(source), spread(target)
+
     def contact_pairs(self, rows: np.ndarray, columns: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """For transitions (row, column): ``(ok, foot, point, slide)``.
 

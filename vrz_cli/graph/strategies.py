@@ -60,11 +60,14 @@ def tile_minima(grid: AnalysisGrid, ranges: Sequence[tuple[int, int]], jobs: Seq
     """
     halo = max(1, int(epsilon))
     engine = DistanceBlocks(grid, block, halo, fast_acos=fast_acos, chord_bound=chord_bound)
+    # With the chord bound, Θ only where a clean pair lies within ε + 1 samples: a minimum further from one settles on
+    # nothing, and the local-minimum test of one within ε reads its neighbours, within ε + 1.
+    reach = grid.contact_reach(int(epsilon) + 1) if chord_bound else None
     found = []
     for first, second in jobs:
         i0, i1 = ranges[first]
         j0, j1 = ranges[second]
-        theta, mirrored = engine.theta_pair(i0, i1, j0, j1, halo=halo, limit=threshold)
+        theta, mirrored = engine.theta_pair(i0, i1, j0, j1, halo=halo, limit=threshold, reach=reach)
         for values, row0, column0 in ((theta, i0, j0), (mirrored, j0, i0)):
             if values is None:
                 continue
