@@ -16,6 +16,18 @@ whole, with its halo. A heuristic: a valley of Θ below θ whose coarse samples
 all stay above θ + margin is missed. On bandai1 it keeps 1,755 of 6,216 tile
 pairs, and finds 99.87 % of the exact transitions (docs/benchmarks.md).
 
+**Contact reach (every tile, exact).** A transition is settled on a clean
+pair, one foot planted alone at both ends on a contact point they share,
+within ε samples of a local minimum (:func:`vrz_cli.graph.blocks.settled_minima_in`).
+Clean pairs are unions of products of row and column sets (one per foot and
+point), so a tile pair with none within ε (:func:`contact_reachable`) is not
+searched, the coarse pass skips the pairs that stand only for such tile
+pairs, and inside a tile Θ is computed only where a clean pair lies within
+ε + 1 (a minimum further from one settles on nothing; the minimum test of
+one within ε reads its neighbours). Gestures and idles stand on both feet:
+on bandai1 839 of the 1,755 tile pairs the coarse pass keeps have no clean
+pair in reach. The transitions found are the same.
+
 **Chord bound (every tile).** In the block engine
 (:class:`vrz_cli.graph.blocks.DistanceBlocks`, ``chord_bound``), the chord
 ``√(2(1 − x))`` of each joint's angle bounds the angle ``acos x`` from below
