@@ -60,6 +60,7 @@ def _measure(library: Path, minutes: float, exact: bool, reference: Path | None)
     else:
         *found, stats = candidate_search(grid, DEFAULT_THRESHOLD, epsilon=epsilon, slide_weight=1.0, workers=2)
         row["tile_pairs"], row["all_tile_pairs"] = stats.tile_pairs, stats.tiles * (stats.tiles + 1) // 2
+        row["searched_tile_pairs"] = stats.searched_pairs
     row["search_s"] = time.perf_counter() - wall
     row["search_cpu_s"] = time.process_time() - cpu
     joined = resource.getrusage(resource.RUSAGE_CHILDREN)
