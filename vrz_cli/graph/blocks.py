@@ -258,7 +258,9 @@ class DistanceBlocks:
 
         def codes(table: np.ndarray, samples: np.ndarray) -> np.ndarray:
             # Samples off the grid (the halo at its ends) have no code: their Θ is +inf anyway.
-            return np.where((samples >= 0) & (samples < size), table[np.clip(samples, 0, size - 1)], 0)
+            if samples[0] >= 0 and samples[-1] < size:
+                return table[samples[0]:samples[-1] + 1]
+            return np.where((samples >= 0) & (samples < size), table[np.clip(samples, 0, size - 1)], 0).astype(table.dtype)
 
         as_row, as_column = reach
         allowed = (codes(as_row, rows)[:, None] & codes(as_column, columns)[None, :]) != 0

@@ -273,11 +273,13 @@ def _coarse_reach(grid: AnalysisGrid, low: np.ndarray, high: np.ndarray, tile: i
     """Codes of the coarse samples (as a row, as a column) sharing a bit exactly when a tile pair the coarse pair stands
     for is :func:`contact_reachable` (in either orientation)."""
     ranges = block_ranges(grid.size, tile)
-    rows, columns = (np.bitwise_or.reduceat(codes, [start for start, _ in ranges]) for codes in grid.contact_reach(epsilon))
+    rows, columns = (np.bitwise_or.reduceat(codes.astype(np.int64), [start for start, _ in ranges])
+                     for codes in grid.contact_reach(epsilon))
     bits = int(max(rows.max(initial=0), columns.max(initial=0))).bit_length()
     # Per coarse sample the OR over the (one or two) tiles it stands for; R(p) & C(q) or R(q) & C(p) as one AND.
     as_row, as_column = rows[low] | rows[high], columns[low] | columns[high]
-    return as_row | (as_column << bits), as_column | (as_row << bits)
+    codes = as_row | (as_column << bits), as_column | (as_row << bits)
+    return tuple(code.astype(np.uint8) for code in codes) if 2 * bits <= 8 else codes
 
 
 def _coarse_hits(grid: AnalysisGrid, coarse: _StridedGrid, stride: int, ranges, jobs, limit: float, tile: int,

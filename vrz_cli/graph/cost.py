@@ -206,7 +206,8 @@ class AnalysisGrid:
 
         A pair (row, column) has a clean pair within ``distance`` samples on
         both axes exactly when its row's spread source code and its column's
-        spread target code share a bit.
+        spread target code share a bit. uint8 while the codes fit (the block
+        engine ANDs them over whole windows), else int64.
         """
         distance = int(distance)
         samples = np.arange(self.size)
@@ -219,8 +220,10 @@ class AnalysisGrid:
                 result |= (counts[high] > counts[low]).astype(np.int64) << bit
             return result
 
-        source, target = self.contact_codes
-        return spread(source), spread(target)
+        source, target = (spread(codes) for codes in self.contact_codes)
+        if max(int(source.max(initial=0)), int(target.max(initial=0))) < 256:
+            return source.astype(np.uint8), target.astype(np.uint8)
+        return source, target
 
     def contact_pairs(self, rows: np.ndarray, columns: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """For transitions (row, column): ``(ok, foot, point, slide)``.
