@@ -272,9 +272,7 @@ def _tile_members(low: np.ndarray, high: np.ndarray) -> tuple[np.ndarray, np.nda
 def _coarse_reach(grid: AnalysisGrid, low: np.ndarray, high: np.ndarray, tile: int, epsilon: int):
     """Codes of the coarse samples (as a row, as a column) sharing a bit exactly when a tile pair the coarse pair stands
     for is :func:`contact_reachable` (in either orientation)."""
-    ranges = block_ranges(grid.size, tile)
-    rows, columns = (np.bitwise_or.reduceat(codes.astype(np.int64), [start for start, _ in ranges])
-                     for codes in grid.contact_reach(epsilon))
+    rows, columns = (codes.astype(np.int64) for codes in _tile_codes(grid, block_ranges(grid.size, tile), epsilon))
     bits = int(max(rows.max(initial=0), columns.max(initial=0))).bit_length()
     # Per coarse sample the OR over the (one or two) tiles it stands for; R(p) & C(q) or R(q) & C(p) as one AND.
     as_row, as_column = rows[low] | rows[high], columns[low] | columns[high]
@@ -389,9 +387,15 @@ def contact_reachable(grid: AnalysisGrid, ranges, firsts: np.ndarray, seconds: n
     and the grid lays slow clips out together). Exact: it only drops what
     the search would find empty.
     """
-    rows, columns = (np.bitwise_or.reduceat(codes, [start for start, _ in ranges]) for codes in grid.contact_reach(epsilon))
+    rows, columns = _tile_codes(grid, ranges, epsilon)
     firsts, seconds = np.asarray(firsts, dtype=np.int64), np.asarray(seconds, dtype=np.int64)
     return ((rows[firsts] & columns[seconds]) | (rows[seconds] & columns[firsts])) != 0
+
+
+def _tile_codes(grid: AnalysisGrid, ranges, epsilon: int) -> tuple[np.ndarray, np.ndarray]:
+    """Per tile of ``ranges``, as rows and as columns: the OR of the contact codes within its samples ± ``epsilon``."""
+    starts = [start for start, _ in ranges]
+    return tuple(np.bitwise_or.reduceat(codes, starts) for codes in grid.contact_reach(epsilon))
 
 
 def candidate_search(grid: AnalysisGrid, threshold: float, *, epsilon: int, slide_weight: float, tile: int = DEFAULT_TILE,

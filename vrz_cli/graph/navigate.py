@@ -570,7 +570,8 @@ def navigate(tables: SearchTables, start_node: int, start_frame, query: Navigati
         guide = _Guide(tables, leg, style_mask, query.off_style_weight, query.obstacles)
         goal, closest, least_error, leg_passes, spent = _navigate_leg(
             tables, guide, reach, leg, xi=xi, quality_weight=quality_weight, duration_weight=duration_weight,
-            greed=greed if leg.heading is None else pose_greed, cell=cell, nodes_per_cell=nodes_per_cell, retry_nodes_per_cell=retry_nodes_per_cell,
+            greed=greed if leg.heading is None else pose_greed, cell=cell, nodes_per_cell=nodes_per_cell,
+            retry_nodes_per_cell=retry_nodes_per_cell,
             max_expansions=max_expansions, max_passes=max_passes, budget=budget)
         passes += leg_passes
         expansions += spent

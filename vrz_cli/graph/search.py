@@ -153,7 +153,8 @@ def synthesize(
         raise UsageError(f"xi must lie in [0, 1], got {xi!r}")
     retry_nodes_per_cell = nodes_per_cell if retry_nodes_per_cell is None else retry_nodes_per_cell
     pose_greed = greed if pose_greed is None else pose_greed
-    if min(greed, pose_greed) < 1.0 or cell <= 0.0 or min(nodes_per_cell, retry_nodes_per_cell) < 1 or max_expansions < 1 or max_passes < 1:
+    if (min(greed, pose_greed) < 1.0 or cell <= 0.0 or min(nodes_per_cell, retry_nodes_per_cell) < 1 or max_expansions < 1
+            or max_passes < 1):
         raise UsageError(
             f"need greed >= 1, pose_greed >= 1, cell > 0, nodes_per_cell >= 1, retry_nodes_per_cell >= 1, "
             f"max_expansions >= 1, max_passes >= 1; got {greed!r}, {pose_greed!r}, {cell!r}, {nodes_per_cell!r}, "
