@@ -294,11 +294,14 @@ def _coarse_hits(grid: AnalysisGrid, coarse: _StridedGrid, stride: int, ranges, 
     low = np.clip(fine - stride, 0, grid.size - 1) // tile
     high = np.clip(fine + stride, 0, grid.size - 1) // tile
     reach = None if epsilon is None else _coarse_reach(grid, low, high, tile, epsilon)
+    if reach is not None:
+        # Per coarse block, the OR of its samples' codes: a block pair whose ORs share no bit is skipped whole.
+        block_rows, block_columns = (np.bitwise_or.reduceat(codes, [start for start, _ in ranges]) for codes in reach)
     found = []
     for first, second in jobs:
         i0, i1 = ranges[first]
         j0, j1 = ranges[second]
-        if reach is not None and not (np.bitwise_or.reduce(reach[0][i0:i1]) & np.bitwise_or.reduce(reach[1][j0:j1])):
+        if reach is not None and not block_rows[first] & block_columns[second]:
             continue  # no pair of the block pair stands for a reachable tile pair, in either orientation
         theta, mirrored = engine.theta_pair(i0, i1, j0, j1, halo=0, limit=limit, reach=reach)
         for values, row0, column0 in ((theta, i0, j0), (mirrored, j0, i0)):

@@ -207,9 +207,12 @@ class AnalysisGrid:
         A pair (row, column) has a clean pair within ``distance`` samples on
         both axes exactly when its row's spread source code and its column's
         spread target code share a bit. uint8 while the codes fit (the block
-        engine ANDs them over whole windows), else int64.
+        engine ANDs them over whole windows), else int64. Computed once per distance.
         """
         distance = int(distance)
+        known = self._contact_reaches.get(distance)
+        if known is not None:
+            return known
         samples = np.arange(self.size)
         low, high = np.maximum(samples - distance, 0), np.minimum(samples + distance + 1, self.size)
 
@@ -222,8 +225,14 @@ class AnalysisGrid:
 
         source, target = (spread(codes) for codes in self.contact_codes)
         if max(int(source.max(initial=0)), int(target.max(initial=0))) < 256:
-            return source.astype(np.uint8), target.astype(np.uint8)
+            source, target = source.astype(np.uint8), target.astype(np.uint8)
+        self._contact_reaches[distance] = (source, target)
         return source, target
+
+    @cached_property
+    def _contact_reaches(self) -> dict[int, tuple[np.ndarray, np.ndarray]]:
+        """:meth:`contact_reach`'s results by distance (the tile test, the coarse pass and every share of tiles ask)."""
+        return {}
 
     def contact_pairs(self, rows: np.ndarray, columns: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """For transitions (row, column): ``(ok, foot, point, slide)``.
